@@ -16,14 +16,19 @@ reason, and is picked up automatically once the solver handles it.
 
 Usage (from the repository root, after `cmake --build build --target afmshell`):
 
-    /usr/bin/python3 validation/reproduce.py [--only CASE] [--jobs N] [--out DIR] [--reuse] [--check]
+    /usr/bin/python3 validation/reproduce.py [--only CASE ...] [--jobs N] [--out DIR] [--reuse] [--check]
 
---only CASE   run and report one case (the report then goes to OUT/REPORT_<CASE>.md)
---jobs N      cases run at once (default 2, the machine's cores)
---out DIR     output directory (default out/validation)
---reuse       do not rerun a case that has an earlier run in OUT/<case>/ (run.json)
---timeout S   seconds one case may run before it is killed and reported (default 900)
---check       exit 1 when a non-pending number of validation/expected.json is missed
+--only CASE ...  run and report only these cases (the report then goes to OUT/REPORT_<CASE>.md,
+                 or OUT/REPORT_subset.md for several; validation/REPORT.md is left alone)
+--jobs N         cases run at once (default 2, the machine's cores)
+--out DIR        output directory (default out/validation)
+--reuse          do not rerun a case that has an earlier run in OUT/<case>/ (run.json)
+--timeout S      seconds one case may run before it is killed and reported (default 900)
+--check          exit 1 when a non-pending number of validation/expected.json is missed
+--binary PATH    the afmshell to run (default build/afmshell; CTest passes its own build's)
+--report PATH    where to write the report instead of the default above
+
+The buckling point is afmshell's own (metadata.json "buckling"); the script does not detect it.
 
 Numbers the script computes for every case are also written to OUT/numbers.json; the pinned
 values and tolerances of validation/expected.json are checked against them in the report.
@@ -62,9 +67,9 @@ UM = 1e-6
 # Agreement tolerances, fixed before looking at the code's numbers (never tuned per case).
 TOL_ASYMPTOTIC = 0.20  # leading-order laws: Reissner (13), Pogorelov (14), eqn (15), eqn (17)
 TOL_SIMULATED = 0.10   # numbers the paper read off its own simulated curves
-# The curve "curves down" (buckles) when, after its steepest drop, the slope dF/dDelta_C
-# falls below this fraction of its largest value before the drop.
-KNEE_DROP = 0.75
+# The buckling point is afmshell's own (metadata.json "buckling", criterion in
+# "buckling_criterion"; src/path/continuation.cpp): one criterion, in one place. This script
+# never detects buckling from curve.csv itself.
 # Energies are "of the same order" when the smaller is at least this fraction of the larger.
 SAME_ORDER = 0.1
 # ... and "insignificant" when it is below this fraction.
@@ -101,22 +106,22 @@ def rel(code, paper):
 
 @dataclass
 class BucklingAt:
-    """The paper puts buckling (the knee from the linear to the curved-down part) at Delta_C."""
+    """The paper puts buckling (the end of the linear part, where the curve turns down) at Delta_C."""
     delta_c: float
     source: str
     tol: float = TOL_SIMULATED
     note: str = ""
 
     def rows(self, r, _all):
-        claim = "buckling point (knee of F-Delta_C), %s" % self.source
+        claim = "buckling point (afmshell's, metadata.json), %s" % self.source
         paper = "Delta_C ~ %s (Delta = %s per pole)" % (length(self.delta_c), length(self.delta_c / 2))
         if not r.has_curve:
             return [pending(claim, paper, r.why_not())]
-        k = r.knee
+        k = r.buckling
         if k is None:
             if r.reached < 1.2 * self.delta_c:
-                return [pending(claim, paper, "no knee up to Delta_C = %s; %s" % (length(r.reached), r.why_not()))]
-            return [Row(claim, paper, "no knee up to Delta_C = %s" % length(r.reached), "", "differs", self.note)]
+                return [pending(claim, paper, "%s; %s" % (r.no_buckling_text(), r.why_not()))]
+            return [Row(claim, paper, r.no_buckling_text(), "", "differs", self.note)]
         code = "Delta_C = %s (Delta/h = %s)" % (length(k["delta_c"]), r.delta_over_h(k["delta_c"]))
         v = verdict_rel(k["delta_c"], self.delta_c, self.tol)
         return [Row(claim, paper, code, rel(k["delta_c"], self.delta_c), v, self.note if v != "agrees" else "")]
@@ -132,9 +137,9 @@ class BucklingInRange:
     def rows(self, r, _all):
         claim = "buckling point, %s" % self.source
         paper = "Delta = %s-%s per pole" % (length(self.lo), length(self.hi))
-        if not r.has_curve or r.knee is None:
-            return [pending(claim, paper, r.why_not() if not r.has_curve else "no knee on the curve")]
-        d = r.knee["delta_c"] / 2
+        if not r.has_curve or r.buckling is None:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else r.no_buckling_text())]
+        d = r.buckling["delta_c"] / 2
         inside = self.lo <= d <= self.hi
         off = 0.0 if inside else (d - self.hi if d > self.hi else d - self.lo)
         return [Row(claim, paper, "Delta = %s" % length(d), "inside" if inside else "%s outside" % length(off),
@@ -151,9 +156,9 @@ class BucklingDeltaOverH:
     def rows(self, r, _all):
         claim = "buckling point, %s" % self.source
         paper = "Delta/h ~ %.3g" % self.value
-        if not r.has_curve or r.knee is None:
-            return [pending(claim, paper, r.why_not() if not r.has_curve else "no knee on the curve")]
-        code = r.knee["delta_c"] / 2 / r.thickness
+        if not r.has_curve or r.buckling is None:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else r.no_buckling_text())]
+        code = r.buckling["delta_c"] / 2 / r.thickness
         return [Row(claim, paper, "Delta/h = %.3g" % code, rel(code, self.value), verdict_rel(code, self.value, self.tol))]
 
 
@@ -167,17 +172,16 @@ class NoBuckling:
         claim = "no buckling up to Delta_C = %s, %s" % (length(self.up_to), self.source)
         if not r.has_curve:
             return [pending(claim, "no buckling", r.why_not())]
-        ring = r.meta.get("buckling")
-        k = r.knee
-        found = [("knee at Delta_C = %s" % length(k["delta_c"])) if k else "",
-                 ("ring contact at Delta_C = %s" % length(ring["delta_c_m"])) if ring else ""]
-        found = "; ".join(f for f in found if f)
-        if found:
-            return [Row(claim, "no buckling", found, "", "differs")]
+        if r.buckling_missing:
+            return [pending(claim, "no buckling", r.no_buckling_text())]
+        k = r.buckling
+        if k:
+            return [Row(claim, "no buckling", "buckles at Delta_C = %s (metadata.json)" % length(k["delta_c"]), "",
+                        "differs")]
         if r.reached < self.up_to * (1 - 1e-6):
             return [pending(claim, "no buckling",
                             "no buckling up to Delta_C = %s, where the curve stopped: %s" % (length(r.reached), r.reason))]
-        return [Row(claim, "no buckling", "no knee, no ring contact up to %s" % length(r.reached), "", "agrees")]
+        return [Row(claim, "no buckling", r.no_buckling_text(), "", "agrees")]
 
 
 @dataclass
@@ -189,10 +193,11 @@ class Buckles:
         claim = "buckles within Delta_C <= %s, %s" % (length(r.max_deformation or 0), self.source)
         if not r.has_curve:
             return [pending(claim, "buckling", r.why_not())]
-        ring = r.meta.get("buckling")
-        if r.knee or ring:
-            where = r.knee["delta_c"] if r.knee else ring["delta_c_m"]
-            return [Row(claim, "buckling", "buckles at Delta_C = %s" % length(where), "", "agrees")]
+        if r.buckling:
+            return [Row(claim, "buckling", "buckles at Delta_C = %s (metadata.json)" % length(r.buckling["delta_c"]),
+                        "", "agrees")]
+        if r.buckling_missing:
+            return [pending(claim, "buckling", r.no_buckling_text())]
         if not r.complete:
             return [pending(claim, "buckling", "no buckling up to %s, where the curve stopped: %s"
                             % (length(r.reached), r.reason))]
@@ -227,17 +232,17 @@ class EnergyExchange:
     def rows(self, r, _all):
         claim = "stretching > bending before buckling, bending > stretching after, %s" % self.source
         paper = "exchange after the buckling point"
-        if not r.has_curve or r.knee is None:
-            return [pending(claim, paper, r.why_not() if not r.has_curve else "no knee on the curve")]
+        if not r.has_curve or r.buckling is None:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else r.no_buckling_text())]
         d, ws, wb = r.mono["delta_c_m"], r.energy("W_stretch_J"), r.energy("W_bend_J")
-        knee = r.knee["delta_c"]
-        before = float(np.interp(knee, d, ws - wb)) > 0
-        after = [x for x, winner in crossings(d, ws, wb) if x > knee and winner == "second"]
-        code = "at the knee (Delta = %s) %s dominates; " % (length(knee / 2), "stretching" if before else "bending")
+        at = r.buckling["delta_c"]
+        before = float(np.interp(at, d, ws - wb)) > 0
+        after = [x for x, winner in crossings(d, ws, wb) if x > at and winner == "second"]
+        code = "at buckling (Delta = %s) %s dominates; " % (length(at / 2), "stretching" if before else "bending")
         code += ("bending takes over at Delta = %s" % length(after[0] / 2)) if after else \
             "no exchange up to Delta = %s" % length(r.reached / 2)
         ok = before and bool(after)
-        diff = ("exchange %s after the knee" % length((after[0] - knee) / 2)) if after else ""
+        diff = ("exchange %s after buckling" % length((after[0] - at) / 2)) if after else ""
         return [Row(claim, paper, code, diff, "agrees" if ok else "differs")]
 
 
@@ -316,11 +321,11 @@ class PogorelovExponent:
 
     def rows(self, r, _all):
         claim = "post-buckling growth F ~ Delta^(1/2) (14), %s" % self.source
-        if not r.has_curve or r.knee is None:
-            return [pending(claim, "exponent 0.5", r.why_not() if not r.has_curve else "no knee on the curve")]
+        if not r.has_curve or r.buckling is None:
+            return [pending(claim, "exponent 0.5", r.why_not() if not r.has_curve else r.no_buckling_text())]
         fit = r.post_buckling_fit()
         if fit is None:
-            return [pending(claim, "exponent 0.5", "too few points after the knee")]
+            return [pending(claim, "exponent 0.5", "too few points after the buckling point")]
         code = "exponent %.2f on Delta_C = %s-%s; F / F_(14) = %.2f at the end" % (
             fit["exponent"], length(fit["lo"]), length(fit["hi"]), fit["ratio_end"])
         return [Row(claim, "exponent 0.5", code, "%+.2f" % (fit["exponent"] - 0.5),
@@ -335,11 +340,11 @@ class PressureRing:
     def rows(self, r, _all):
         claim = "post-buckling Pi^ is a ring load at the edge of the dimple, %s" % self.source
         paper = "peak near the contact edge, pole unloaded"
-        if not r.has_curve or r.knee is None:
-            return [pending(claim, paper, r.why_not() if not r.has_curve else "no knee on the curve")]
+        if not r.has_curve or r.buckling is None:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else r.no_buckling_text())]
         s = r.shapes[-1] if r.shapes else None
-        if s is None or s["delta_c"] < 1.2 * r.knee["delta_c"]:
-            return [pending(claim, paper, "no shape beyond 1.2 x the knee")]
+        if s is None or s["delta_c"] < 1.2 * r.buckling["delta_c"]:
+            return [pending(claim, paper, "no shape beyond 1.2 x the buckling point")]
         a = r.contact_radius_at(s["delta_c"])
         ok = s["peak_r"] >= 0.5 * a and s["pole_pi"] < 0.1 * s["peak_pi"]
         code = "at Delta_C = %s: peak Pi^ = %.3g at sigma = %s (contact radius %s), Pi^(pole) = %.2g" % (
@@ -349,19 +354,21 @@ class PressureRing:
 
 @dataclass
 class DimpleAfterBuckling:
-    """Shapes: a flat contact before the knee, a dimple after it (Fig. 5c-e). A dimple counts when
+    """Shapes: a flat contact before buckling, a dimple after it (Fig. 5c-e). A dimple counts when
     the pole lies more than one shell thickness below the highest point of the upper half."""
     source: str
 
     def rows(self, r, _all):
         claim = "flat contact before buckling, dimple after, %s" % self.source
         paper = "dimple depth < h before, > h after"
-        if not r.has_curve or r.knee is None or not r.shapes:
-            return [pending(claim, paper, r.why_not() if not r.has_curve else "no knee or no shapes")]
-        before = [s for s in r.shapes if s["delta_c"] < 0.9 * r.knee["delta_c"]]
-        after = [s for s in r.shapes if s["delta_c"] > 1.2 * r.knee["delta_c"]]
+        if not r.has_curve or r.buckling is None or not r.shapes:
+            why = r.why_not() if not r.has_curve else \
+                r.no_buckling_text() if r.buckling is None else "no shapes written"
+            return [pending(claim, paper, why)]
+        before = [s for s in r.shapes if s["delta_c"] < 0.9 * r.buckling["delta_c"]]
+        after = [s for s in r.shapes if s["delta_c"] > 1.2 * r.buckling["delta_c"]]
         if not (before and after):
-            return [pending(claim, paper, "no shapes on both sides of the knee")]
+            return [pending(claim, paper, "no shapes on both sides of the buckling point")]
         b, a = before[-1], after[-1]
         h = r.thickness
         code = "depth %s at Delta_C = %s, %s at Delta_C = %s (h = %s)" % (
@@ -654,23 +661,25 @@ def built_at(path):
     return datetime.datetime.fromtimestamp(os.stat(path).st_mtime).strftime("%Y-%m-%d %H:%M")
 
 
-def snapshot_binary(out_root):
+def snapshot_binary(out_root, binary=BINARY):
     """A private copy of build/afmshell, so that a rebuild by someone else during the run cannot
     mix two versions of the solver (or hit a half-linked file). Waits until the file is stable."""
     for _ in range(60):
         try:
-            st = os.stat(BINARY)
+            st = os.stat(binary)
         except FileNotFoundError:
             st = None
-        if st and os.access(BINARY, os.X_OK) and time.time() - st.st_mtime > 2:
+        if st and os.access(binary, os.X_OK) and time.time() - st.st_mtime > 2:
             break
         time.sleep(1)
     else:
         raise SystemExit("reproduce.py: %s is missing or still being written; build it first:\n"
-                         "  cmake -S . -B build && cmake --build build -j2 --target afmshell" % BINARY)
+                         "  cmake -S . -B build && cmake --build build -j2 --target afmshell\n"
+                         "(or pass the binary with --binary)" % binary)
     os.makedirs(os.path.join(out_root, "bin"), exist_ok=True)
     copy = os.path.join(out_root, "bin", "afmshell")
-    shutil.copy2(BINARY, copy)
+    if not (os.path.exists(copy) and os.path.samefile(binary, copy)):
+        shutil.copy2(binary, copy)
     return copy
 
 
@@ -758,7 +767,8 @@ class Result:
         self.mono = monotone(self.raw) if self.raw else {}
         self.has_curve = bool(self.mono) and len(self.mono["delta_c_m"]) >= 5
         self.shapes = self._read_shapes(out_dir) if self.has_curve else []
-        self.knee = self._knee() if self.has_curve else None
+        # afmshell's buckling point (metadata.json); the claims never detect buckling themselves
+        self.buckling, self.buckling_missing = self._buckling() if self.meta else (None, False)
         self.reissner = self._reissner() if self.has_curve else None
 
     # --- case parameters -------------------------------------------------------------------
@@ -807,10 +817,13 @@ class Result:
         if self.meta is None:
             msg = self.stderr.splitlines()[-1] if self.stderr else "exit code %d" % self.rc
             return re.sub(r"^afmshell: error: ", "", msg)
+        reason = self.reason or "metadata.json status %r, no reason given" % self.meta.get("status")
         if not self.has_curve:
-            return self.reason
-        return "the curve stopped at Delta_C = %s: %s" % (length(self.reached), self.reason) if not self.complete \
-            else "-"
+            points = len(self.raw.get("delta_c_m", []))
+            return reason + (" (%d points on the contact branch)" % points if points else "")
+        if not self.complete:
+            return "the curve stopped at Delta_C = %s: %s" % (length(self.reached), reason)
+        return "the curve is complete (%s) but ends at Delta_C = %s" % (reason, length(self.reached))
 
     def delta_over_h(self, delta_c):
         return "%.2f" % (delta_c / 2 / self.thickness) if self.thickness else "n/a"
@@ -859,31 +872,38 @@ class Result:
         above = np.nonzero(share >= level)[0]
         return float(d[above[0]]) if len(above) else None
 
-    def _knee(self):
-        """The buckling knee: the steepest drop of dF/dDelta_C, if the slope then falls below
-        KNEE_DROP times its largest earlier value (the paper's 'transition from the linear to the
-        curved down part')."""
-        d, f = self.mono["delta_c_m"], self.mono["force_N"]
-        s = np.diff(f) / np.diff(d)
-        m = 0.5 * (d[1:] + d[:-1])
-        ds = np.diff(s) / np.diff(m)
-        if len(ds) < 3:
-            return None
-        k = int(np.argmin(ds))
-        if ds[k] >= 0 or s[k + 1:].min() > KNEE_DROP * s[:k + 1].max():
-            return None
-        dk = 0.5 * (m[k] + m[k + 1])
-        return {"delta_c": float(dk), "force": float(np.interp(dk, d, f)),
-                "slope_before": float(s[:k + 1].max()), "slope_after": float(s[k + 1:].min())}
+    def _buckling(self):
+        """afmshell's buckling point from metadata.json: ({"delta_c", "force"} or None, missing).
+
+        missing is True when metadata.json has no "buckling" field at all (an afmshell older than
+        its buckling criterion); None with missing False means afmshell found no buckling."""
+        if "buckling" not in self.meta:
+            return None, True
+        b = self.meta["buckling"]
+        if not b:
+            return None, False
+        return {"delta_c": float(b["delta_c_m"]), "force": float(b["force_N"])}, False
+
+    def no_buckling_text(self):
+        """Why there is no buckling point, for the report (never empty)."""
+        if self.meta is None:
+            return self.why_not()
+        if self.buckling_missing:
+            return "metadata.json has no \"buckling\" field (written by an afmshell without the buckling " \
+                   "criterion); rebuild afmshell and rerun"
+        if not self.has_curve:
+            return "no buckling reported; %s" % self.reason
+        return "afmshell reports no buckling up to Delta_C = %s (metadata.json: buckling = null)" % length(
+            self.reached)
 
     def _reissner(self):
         """Least-squares slope of F(Delta_C) on [0.2, 0.6] of the linear range, against (13b).
 
-        The linear range ends at the knee, at the end of the curve, or where the cubic term
+        The linear range ends at the buckling point, at the end of the curve, or where the cubic term
         (16b) reaches 10% of the Reissner term (13b), whichever comes first."""
         kb_hat = self.kb / (self.chi * self.radius ** 2)
         x10 = math.sqrt(0.2 * math.sqrt(kb_hat) / math.pi)  # Delta / R0 where 16b = 0.1 x 13b
-        end = min(self.knee["delta_c"] if self.knee else math.inf, 2 * self.radius * x10, self.reached)
+        end = min(self.buckling["delta_c"] if self.buckling else math.inf, 2 * self.radius * x10, self.reached)
         d, f = self.mono["delta_c_m"], self.mono["force_N"]
         w = (d >= 0.2 * end) & (d <= 0.6 * end)
         if w.sum() < 3:
@@ -904,9 +924,9 @@ class Result:
         return {"code": code, "eqn17b": loglog_slope(d[w], f17), "lo": float(d[w][0]), "hi": float(d[-1])}
 
     def post_buckling_fit(self):
-        """Log-log exponent of F after the knee (from 1.1 x the knee to the end)."""
+        """Log-log exponent of F after buckling (from 1.1 x the buckling point to the end)."""
         d, f = self.mono["delta_c_m"], self.mono["force_N"]
-        w = d >= 1.1 * self.knee["delta_c"]
+        w = d >= 1.1 * self.buckling["delta_c"]
         if w.sum() < 3 or not self.thickness:
             return None
         return {"exponent": loglog_slope(d[w], f[w]), "lo": float(d[w][0]), "hi": float(d[-1]),
@@ -950,20 +970,21 @@ class Result:
             return n
         n["reached_delta_c_m"] = self.reached
         n["end_force_N"] = float(self.mono["force_N"][-1])
-        ring = self.meta.get("buckling")
-        n["ring_buckling_delta_c_m"] = ring["delta_c_m"] if ring else None
-        n["knee_delta_c_m"] = self.knee["delta_c"] if self.knee else None
-        n["knee_delta_over_h"] = self.knee["delta_c"] / 2 / self.thickness if self.knee and self.thickness else None
-        n["buckled"] = int(bool(self.knee or ring))
+        b = self.buckling  # metadata.json "buckling" (afmshell's criterion)
+        ring = self.meta.get("first_ring_contact")
+        n["buckling_delta_c_m"] = b["delta_c"] if b else None
+        n["buckling_delta_over_h"] = b["delta_c"] / 2 / self.thickness if b and self.thickness else None
+        n["buckled"] = None if self.buckling_missing else int(b is not None)
+        n["first_ring_contact_delta_c_m"] = ring["delta_c_m"] if ring else None
         n["reissner_slope_ratio"] = self.reissner["ratio"] if self.reissner else None
         n["gas_share_end"] = self.gas_share(self.reached) + 0.0
         cf = self.cubic_fit()
         n["upper_half_loglog_exponent"] = cf["code"] if cf else None
         n["upper_half_exponent_ratio_to_17b"] = cf["code"] / cf["eqn17b"] if cf else None
-        if self.knee:
+        if self.buckling:
             after = [x for x, w in crossings(self.mono["delta_c_m"], self.energy("W_stretch_J"),
-                                             self.energy("W_bend_J")) if w == "second" and x > self.knee["delta_c"]]
-            n["bending_takeover_after_knee_m"] = after[0] - self.knee["delta_c"] if after else None
+                                             self.energy("W_bend_J")) if w == "second" and x > self.buckling["delta_c"]]
+            n["bending_takeover_after_buckling_m"] = after[0] - self.buckling["delta_c"] if after else None
             pb = self.post_buckling_fit() if self.thickness else None
             n["post_buckling_exponent"] = pb["exponent"] if pb else None
         return n
@@ -1024,6 +1045,9 @@ def case_rows(r, all_results):
     for claim in r.spec.claims:
         rows.extend(claim.rows(r, all_results))
     rows.append(reissner_row(r))
+    for row in rows:  # a claim that is not reproduced always says why (never a blank)
+        if row.verdict == "not reproduced yet" and row.note.strip() in ("", "-"):
+            row.note = r.why_not() or "no reason recorded (exit code %d)" % r.rc
     return rows
 
 
@@ -1045,11 +1069,11 @@ def plot_force(ax, r):
                 label="(17a), gas with $P_0$")
     if r.thickness:
         ax.plot(grid / xs, r.pogorelov_force(grid) / ys, "r--", lw=1, label="Pogorelov (14)")
-    if r.knee:
-        ax.plot([r.knee["delta_c"] / xs], [r.knee["force"] / ys], "ro", label="knee (buckling)")
-    ring = r.meta.get("buckling")
+    if r.buckling:
+        ax.plot([r.buckling["delta_c"] / xs], [r.buckling["force"] / ys], "ro", label="buckling (afmshell)")
+    ring = r.meta.get("first_ring_contact")
     if ring:
-        ax.plot([ring["delta_c_m"] / xs], [ring["force_N"] / ys], "rs", mfc="none", label="ring contact (metadata)")
+        ax.plot([ring["delta_c_m"] / xs], [ring["force_N"] / ys], "rs", mfc="none", label="first ring contact")
     ax.set_ylim(min(0.0, f.min() / ys) * 1.1, 1.3 * f.max() / ys)
     ax.set_xlim(0, d.max() / xs * 1.02)
     ax.set_xlabel(r"$\Delta_C$ [%s]   ($\Delta = \Delta_C/2$ per pole in the asymptotes)" % xl)
@@ -1159,8 +1183,8 @@ def plot_energies(ax, r):
         ax.plot(d / xs, pos, "-", color=color, lw=1.5, label=label)
         if np.any(np.isfinite(neg)):
             ax.plot(d / xs, neg, "--", color=color, lw=1.5, label="-" + label)
-    if r.knee:
-        ax.axvline(r.knee["delta_c"] / xs, color="r", lw=0.6, ls=":")
+    if r.buckling:
+        ax.axvline(r.buckling["delta_c"] / xs, color="r", lw=0.6, ls=":")
     ax.set_yscale("log")
     ax.set_xlabel(r"$\Delta_C$ [%s]" % xl)
     ax.set_ylabel(r"$|\hat W_i| = |W_i| / (\chi R_0^2)$")
@@ -1194,16 +1218,18 @@ def md_escape(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-def rows_table(rows, case_reason=""):
-    """A markdown table of rows; notes become numbered footnotes (a note that only repeats the
-    case's status line is left out)."""
+def rows_table(rows):
+    """A markdown table of rows; notes become numbered footnotes, one number per distinct note
+    (every "not reproduced yet" row carries one: case_rows guarantees it)."""
     out = ["| claim | paper | code | difference | verdict |", "|---|---|---|---|---|"]
-    notes = []
+    notes, number = [], {}
     for row in rows:
         mark = ""
-        if row.note and row.note != case_reason:
-            notes.append("[%d] %s" % (len(notes) + 1, row.note))
-            mark = " [%d]" % len(notes)
+        if row.note:
+            if row.note not in number:
+                number[row.note] = len(number) + 1
+                notes.append("[%d] %s" % (number[row.note], row.note))
+            mark = " [%d]" % number[row.note]
         out.append("| %s | %s | %s | %s | **%s**%s |" % tuple(md_escape(x) for x in (
             row.claim, row.paper, row.code, row.diff, row.verdict, mark)))
     return out + ([""] + notes if notes else [])
@@ -1249,7 +1275,7 @@ def energy_section(results):
 
 def reissner_section(results):
     out = ["## Reissner slopes against eqn (13b)", "",
-           "Least-squares slope of F(Delta_C) on [0.2, 0.6] of the linear range (which ends at the knee, "
+           "Least-squares slope of F(Delta_C) on [0.2, 0.6] of the linear range (which ends at the buckling point, "
            "at the end of the curve, or where the cubic term (16b) reaches 10% of (13b)), against "
            "8 sqrt(chi kb)/D0 with the case's chi and kb.", "",
            "| case | kb^ | window | slope [N/m] | (13b) [N/m] | ratio | contact radius at F = 0 |",
@@ -1280,18 +1306,6 @@ def force_mismatch(r):
     f, fe = r.raw["force_N"], r.raw["force_equator_N"]
     mismatch = float(np.max(np.abs(f - fe)) / max(np.max(np.abs(f)), 1e-300))
     return ["%s: F and F_equator differ by up to %.2g of F_max." % (r.name, mismatch)] if mismatch > 1e-4 else []
-
-
-def buckling_criterion_lag(r):
-    """The metadata's ring-contact buckling point far from the knee of the force curve."""
-    ring = r.meta.get("buckling")
-    if not (ring and r.knee) or abs(ring["delta_c_m"] - r.knee["delta_c"]) <= 0.2 * r.knee["delta_c"]:
-        return []
-    return ["%s: the metadata buckling point (ring-contact criterion, dimple deeper than deltaA = %s) is at "
-            "Delta_C = %s, the knee of the force curve at %s (slope drops from %.3g to %.3g N/m). With deltaA "
-            "larger than the dimple depth at the knee the criterion lags the force drop."
-            % (r.name, length(r.meta["case"]["cantilever"]["delta_a_m"]), length(ring["delta_c_m"]),
-               length(r.knee["delta_c"]), r.knee["slope_before"], r.knee["slope_after"])]
 
 
 def early_stop(r):
@@ -1345,7 +1359,7 @@ def solver_observations(results):
                        "metadata.json at the end)." % (r.name, r.seconds))
         if r.meta is None:
             continue
-        checks = [early_stop, film_squeeze] + ([repeated_points, force_mismatch, buckling_criterion_lag,
+        checks = [early_stop, film_squeeze] + ([repeated_points, force_mismatch,
                                                missing_shapes] if r.raw else [])
         for check in checks:
             out += ["- " + line for line in check(r)]
@@ -1386,6 +1400,12 @@ def reused_note(out_root):
             % (last["date"], last["elapsed"], last["jobs"])) if last else " (--reuse: outputs of earlier runs)"
 
 
+def buckling_criterion(results):
+    """The buckling criterion as afmshell's metadata.json states it (the same for every case)."""
+    texts = sorted({r.meta.get("buckling_criterion") for r in results if r.meta and r.meta.get("buckling_criterion")})
+    return " / ".join(texts) if texts else "not stated (no case wrote metadata.json)"
+
+
 def write_report(results, all_results, path, out_root, elapsed, jobs, expected_path, reused):
     """validation/REPORT.md: generated, never edited by hand."""
     counts = {"agrees": 0, "differs": 0, "not reproduced yet": 0}
@@ -1399,7 +1419,7 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
         if r.has_curve:
             sections += ["Figure: [%s](%s)" % (os.path.basename(fig), fig) +
                          "; shapes: %s." % r.spec.snapshots_source, ""]
-        sections += rows_table(rows, r.why_not() if not r.has_curve else "") + [""]
+        sections += rows_table(rows) + [""]
     commit = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip()
     head = ["# Reproduction report (GENERATED: do not edit)", "",
@@ -1416,9 +1436,11 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
             "- tolerances (fixed, never tuned per case): printed groups must round to the printed digits; "
             "asymptotic laws (13)-(17) within %d%%; numbers read off the paper's own simulations within %d%%; "
             "measured ranges must contain the code's value." % (100 * TOL_ASYMPTOTIC, 100 * TOL_SIMULATED),
-            "- buckling point = the knee of F(Delta_C): the steepest drop of dF/dDelta_C, counted when the slope "
-            "then falls below %g of its earlier maximum (the paper's 'transition from the linear to the curved "
-            "down part'). The metadata's ring-contact point is drawn too." % KNEE_DROP,
+            "- buckling point = afmshell's own, the `buckling` entry of each case's metadata.json (this script "
+            "does not detect buckling itself; a case whose metadata has none is reported as not buckling, with "
+            "that said). Its criterion, as metadata.json states it: \"%s\". The paper identifies buckling as 'the "
+            "point of transition from the linear (Reissner) to the curved down (Pogorelov) nonlinear part'. The "
+            "first ring contact (`first_ring_contact`) is drawn too." % buckling_criterion(results),
             "- Delta = Delta_C/2 per pole throughout (flat cantilever and substrate with the same potential).",
             "- figures: `out/validation/figures/<case>.png` (not committed; the script writes them).", ""]
     summary = ["## Cases", "", "| case | figure | status | time [s] |", "|---|---|---|---|"]
@@ -1449,12 +1471,16 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
 # --------------------------------------------------------------------------------------------
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--only", choices=sorted(CASES), help="run and report one case")
+    p.add_argument("--only", nargs="+", choices=sorted(CASES), metavar="CASE",
+                   help="run and report only these cases (one or more)")
     p.add_argument("--jobs", type=int, default=2, help="cases run at once (default 2)")
     p.add_argument("--out", default=os.path.join(ROOT, "out", "validation"), help="output directory")
     p.add_argument("--reuse", action="store_true", help="do not rerun cases with existing output")
     p.add_argument("--timeout", type=float, default=900, help="seconds one case may run (default 900)")
     p.add_argument("--check", action="store_true", help="exit 1 when a pinned number is missed")
+    p.add_argument("--binary", default=BINARY, help="the afmshell to run (default build/afmshell)")
+    p.add_argument("--report", help="report path (default validation/REPORT.md for all cases, "
+                   "OUT/REPORT_<CASE>.md for one, OUT/REPORT_subset.md for several)")
     return p.parse_args(argv)
 
 
@@ -1463,9 +1489,9 @@ def main(argv):
     out_root = os.path.abspath(args.out)
     fig_dir = os.path.join(out_root, "figures")
     os.makedirs(fig_dir, exist_ok=True)
-    names = [args.only] if args.only else list(CASES)
+    names = [n for n in CASES if n in args.only] if args.only else list(CASES)
     t0 = time.time()
-    binary = snapshot_binary(out_root)
+    binary = snapshot_binary(out_root, os.path.abspath(args.binary))
 
     def job(name):
         rc, err, secs = run_case(name, CASES[name], out_root, args.reuse, binary, args.timeout)
@@ -1489,8 +1515,12 @@ def main(argv):
                        "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}, f)
     with open(os.path.join(out_root, "numbers.json"), "w") as f:
         json.dump({r.name: r.numbers() for r in results}, f, indent=1, sort_keys=True)
-    report = os.path.join(out_root, "REPORT_%s.md" % args.only) if args.only else \
-        os.path.join(ROOT, "validation", "REPORT.md")
+    if args.report:
+        report = os.path.abspath(args.report)
+    elif args.only:
+        report = os.path.join(out_root, "REPORT_%s.md" % (names[0] if len(names) == 1 else "subset"))
+    else:
+        report = os.path.join(ROOT, "validation", "REPORT.md")
     expected_path = os.path.join(ROOT, "validation", "expected.json")
     counts = write_report(results, all_results, report, out_root, elapsed, args.jobs, expected_path, args.reuse)
     print("total %.1f s: %d agree, %d differ, %d not reproduced yet; report %s, figures %s" % (
