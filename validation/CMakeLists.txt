@@ -1,3 +1,27 @@
 # Programs that regenerate validation tables (run by hand or by validation/ scripts).
 add_executable(reissner_table reissner_table.cpp)
 target_link_libraries(reissner_table PRIVATE afm_core)
+
+# The paper reproduction (issue 5) as a test: reproduce.py --check on the cases that finish in
+# seconds; it fails when a pinned number of validation/expected.json moves beyond its tolerance
+# (or a case takes more than 120 s). Debian's python3 on purpose (python3-matplotlib,
+# python3-numpy); a pyenv python3 on PATH may lack them. Outputs go to the build tree.
+# Not listed, because they take 4-15 minutes each while their approach fails: pla_fig10_R5,
+# pla_fig10_R2, definity_manufacturer (docs/reproduction.md); add them here once they are fast.
+set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
+set(AFM_REPRODUCE_FAST_CASES
+    pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
+    mf_fig11_mercade mf_fig11_eqn17 tabletennis_fig6
+    teaching_reissner teaching_pogorelov teaching_cubic)
+if(AFM_BUILD_TESTS)
+  if(EXISTS ${AFM_VALIDATION_PYTHON})
+    add_test(NAME reproduce_fast_cases
+      COMMAND ${AFM_VALIDATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce.py --check --timeout-fails
+              --jobs 2 --timeout 120 --binary $<TARGET_FILE:afmshell>
+              --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce-fast
+              --only ${AFM_REPRODUCE_FAST_CASES})
+    set_tests_properties(reproduce_fast_cases PROPERTIES LABELS slow TIMEOUT 600)
+  else()
+    message(STATUS "validation: ${AFM_VALIDATION_PYTHON} not found, reproduce_fast_cases test not added")
+  endif()
+endif()

@@ -25,6 +25,7 @@ Usage (from the repository root, after `cmake --build build --target afmshell`):
 --reuse          do not rerun a case that has an earlier run in OUT/<case>/ (run.json)
 --timeout S      seconds one case may run before it is killed and reported (default 900)
 --check          exit 1 when a non-pending number of validation/expected.json is missed
+--timeout-fails  with --check, a timed-out case fails its non-pending entries (CTest uses it)
 --binary PATH    the afmshell to run (default build/afmshell; CTest passes its own build's)
 --report PATH    where to write the report instead of the default above
 
@@ -1055,7 +1056,7 @@ def case_rows(r, all_results):
 # Figures.
 # --------------------------------------------------------------------------------------------
 def plot_force(ax, r):
-    """F against Delta_C with eqns (13b), (14), (16b), (17a), (17b); Delta = Delta_C / 2."""
+    """F against Delta_C with eqns (13b), (14), (15), (16b), (17a), (17b); Delta = Delta_C / 2."""
     d, f = r.raw["delta_c_m"], r.raw["force_N"]
     xs, xl = unit_for(d, "m")
     ys, yl = unit_for(f, "N")
@@ -1069,6 +1070,8 @@ def plot_force(ax, r):
                 label="(17a), gas with $P_0$")
     if r.thickness:
         ax.plot(grid / xs, r.pogorelov_force(grid) / ys, "r--", lw=1, label="Pogorelov (14)")
+        if 5 * r.thickness <= d.max():  # eqn (15): buckling at Delta = 2.5 h, i.e. Delta_C = 5 h
+            ax.axvline(5 * r.thickness / xs, color="r", lw=0.8, ls=":", label=r"(15): $\Delta = 2.5\,h$")
     if r.buckling:
         ax.plot([r.buckling["delta_c"] / xs], [r.buckling["force"] / ys], "ro", label="buckling (afmshell)")
     ring = r.meta.get("first_ring_contact")
@@ -1084,7 +1087,8 @@ def plot_force(ax, r):
 
 
 def wall_profile(r, s, r_axis):
-    """z of the cantilever surface over r for the shape s (flat line or spherical tip)."""
+    """z of the cantilever surface over r for the shape s (flat line or spherical tip; None for
+    other tip shapes, which are not drawn)."""
     cant = r.meta["case"]["cantilever"]
     if s["z_cs"] is None:
         return None
@@ -1092,6 +1096,8 @@ def wall_profile(r, s, r_axis):
         rc = cant["tip_radius_m"]
         rr = np.clip(r_axis, -rc, rc)
         return s["z_cs"] - np.sqrt(rc ** 2 - rr ** 2)
+    if cant["shape"] != "flat":
+        return None
     return np.full_like(r_axis, s["z_cs"])
 
 
@@ -1124,9 +1130,10 @@ def plot_shapes(ax, r):
             ax.plot(xr / sc, wall / sc, "-", color=line.get_color(), lw=0.6, alpha=0.7)
         near = (p["r_m"] <= 1.6 * a_max) & (p["s0"] <= math.pi / 2)
         zoom.plot(p["r_m"][near] / zsc, (p["z_m"][near] - p["z_m"][0]) / zsc, color=line.get_color(), lw=1)
-        if s["z_cs"] is not None:
-            xz = np.linspace(0, 1.6 * a_max, 50)
-            zoom.plot(xz / zsc, (wall_profile(r, s, xz) - p["z_m"][0]) / zsc, ":", color=line.get_color(), lw=0.8)
+        xz = np.linspace(0, 1.6 * a_max, 50)
+        wz = wall_profile(r, s, xz)
+        if wz is not None:
+            zoom.plot(xz / zsc, (wz - p["z_m"][0]) / zsc, ":", color=line.get_color(), lw=0.8)
     da = r.meta["case"]["cantilever"]["delta_a_m"] or 0.02 * a_max
     depth = max([s["dimple"] for s in r.shapes] + [da])
     gaps = [s["z_cs"] - s["data"]["z_m"][0] for s in r.shapes if s["z_cs"] is not None] or [da]
@@ -1184,7 +1191,7 @@ def plot_energies(ax, r):
         if np.any(np.isfinite(neg)):
             ax.plot(d / xs, neg, "--", color=color, lw=1.5, label="-" + label)
     if r.buckling:
-        ax.axvline(r.buckling["delta_c"] / xs, color="r", lw=0.6, ls=":")
+        ax.axvline(r.buckling["delta_c"] / xs, color="r", lw=0.6, ls=":", label="buckling (afmshell)")
     ax.set_yscale("log")
     ax.set_xlabel(r"$\Delta_C$ [%s]" % xl)
     ax.set_ylabel(r"$|\hat W_i| = |W_i| / (\chi R_0^2)$")
@@ -1366,8 +1373,11 @@ def solver_observations(results):
     return out
 
 
-def expected_check(results, path):
-    """Rows (case, quantity, pinned value, tolerance, code value, status) for expected.json."""
+def expected_check(results, path, timeout_fails=False):
+    """Rows (case, quantity, pinned value, tolerance, code value, status) for expected.json.
+
+    A case killed by --timeout says nothing about its numbers: "not run (timed out)", which
+    counts as a failure of a non-pending entry only with timeout_fails (--timeout-fails)."""
     if not os.path.exists(path):
         return [], 0
     spec = json.load(open(path))
@@ -1387,7 +1397,8 @@ def expected_check(results, path):
             status = "pass" + (" (was pending)" if e.get("pending") else "")
         else:
             status = "pending" if e.get("pending") else "FAIL"
-        failures += status in ("FAIL", "MISSING")
+        failures += status in ("FAIL", "MISSING") or (timeout_fails and status.startswith("not run")
+                                                      and not e.get("pending"))
         rows.append((e["case"], e["quantity"], e["value"], tol, got, status, e.get("source", "")))
     return rows, failures
 
@@ -1400,13 +1411,19 @@ def reused_note(out_root):
             % (last["date"], last["elapsed"], last["jobs"])) if last else " (--reuse: outputs of earlier runs)"
 
 
+def shown_path(path):
+    """path relative to the repository root when it lies inside it, else as given."""
+    rel_path = os.path.relpath(path, ROOT)
+    return path if rel_path.startswith("..") else rel_path
+
+
 def buckling_criterion(results):
     """The buckling criterion as afmshell's metadata.json states it (the same for every case)."""
     texts = sorted({r.meta.get("buckling_criterion") for r in results if r.meta and r.meta.get("buckling_criterion")})
     return " / ".join(texts) if texts else "not stated (no case wrote metadata.json)"
 
 
-def write_report(results, all_results, path, out_root, elapsed, jobs, expected_path, reused):
+def write_report(results, all_results, path, out_root, elapsed, jobs, expected_path, reused, binary=BINARY):
     """validation/REPORT.md: generated, never edited by hand."""
     counts = {"agrees": 0, "differs": 0, "not reproduced yet": 0}
     sections = []
@@ -1427,8 +1444,8 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
             "`cmake --build build --target afmshell`)." % COMMAND, "",
             "- source: commit `%s`, %s, %s, %d parallel jobs, integrator odeint" % (
                 commit, datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), platform.node() or "machine", jobs),
-            "- solver: `build/afmshell` built %s (copied to OUT/bin/ for the run); total wall time %.1f s for "
-            "%d cases, load average before the run %.2f" % (
+            "- solver: `%s` built %s (copied to OUT/bin/ for the run); total wall time %.1f s for "
+            "%d cases, load average before the run %.2f" % (shown_path(binary),
                 ", ".join(sorted({r.binary_built for r in results if r.binary_built})), elapsed,
                 len(results), LOAD_AT_START) + (reused_note(out_root) if reused else ""),
             "- verdicts: %d agree, %d differ, %d not reproduced yet" % (
@@ -1437,12 +1454,13 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
             "asymptotic laws (13)-(17) within %d%%; numbers read off the paper's own simulations within %d%%; "
             "measured ranges must contain the code's value." % (100 * TOL_ASYMPTOTIC, 100 * TOL_SIMULATED),
             "- buckling point = afmshell's own, the `buckling` entry of each case's metadata.json (this script "
-            "does not detect buckling itself; a case whose metadata has none is reported as not buckling, with "
-            "that said). Its criterion, as metadata.json states it: \"%s\". The paper identifies buckling as 'the "
+            "does not detect buckling itself; where metadata.json has `buckling = null` the report says that "
+            "afmshell found none). Its criterion, as metadata.json states it: \"%s\". The paper identifies buckling as 'the "
             "point of transition from the linear (Reissner) to the curved down (Pogorelov) nonlinear part'. The "
             "first ring contact (`first_ring_contact`) is drawn too." % buckling_criterion(results),
             "- Delta = Delta_C/2 per pole throughout (flat cantilever and substrate with the same potential).",
-            "- figures: `out/validation/figures/<case>.png` (not committed; the script writes them).", ""]
+            "- figures: `%s/<case>.png` (not committed; the script writes them)." % shown_path(
+                os.path.join(out_root, "figures")), ""]
     summary = ["## Cases", "", "| case | figure | status | time [s] |", "|---|---|---|---|"]
     for r in results:
         st = "complete" if r.complete else ("stopped at %s" % length(r.reached) if r.has_curve else
@@ -1478,6 +1496,8 @@ def parse_args(argv):
     p.add_argument("--reuse", action="store_true", help="do not rerun cases with existing output")
     p.add_argument("--timeout", type=float, default=900, help="seconds one case may run (default 900)")
     p.add_argument("--check", action="store_true", help="exit 1 when a pinned number is missed")
+    p.add_argument("--timeout-fails", action="store_true",
+                   help="with --check, a case killed by --timeout fails its non-pending entries")
     p.add_argument("--binary", default=BINARY, help="the afmshell to run (default build/afmshell)")
     p.add_argument("--report", help="report path (default validation/REPORT.md for all cases, "
                    "OUT/REPORT_<CASE>.md for one, OUT/REPORT_subset.md for several)")
@@ -1522,12 +1542,13 @@ def main(argv):
     else:
         report = os.path.join(ROOT, "validation", "REPORT.md")
     expected_path = os.path.join(ROOT, "validation", "expected.json")
-    counts = write_report(results, all_results, report, out_root, elapsed, args.jobs, expected_path, args.reuse)
+    counts = write_report(results, all_results, report, out_root, elapsed, args.jobs, expected_path, args.reuse,
+                          os.path.abspath(args.binary))
     print("total %.1f s: %d agree, %d differ, %d not reproduced yet; report %s, figures %s" % (
         elapsed, counts["agrees"], counts["differs"], counts["not reproduced yet"],
         os.path.relpath(report, ROOT), os.path.relpath(fig_dir, ROOT)))
     if args.check:
-        _, failures = expected_check(results, expected_path)
+        _, failures = expected_check(results, expected_path, args.timeout_fails)
         if failures:
             print("reproduce.py --check: %d pinned numbers missed (see the report)" % failures, file=sys.stderr)
             return 1
