@@ -1087,18 +1087,26 @@ def plot_force(ax, r):
 
 
 def wall_profile(r, s, r_axis):
-    """z of the cantilever surface over r for the shape s (flat line or spherical tip; None for
-    other tip shapes, which are not drawn)."""
+    """z of the cantilever surface over r for the shape s. z_cs is the centre of a spherical tip
+    and the apex of a paraboloid or ellipsoid (README, case files); None for an unknown shape."""
     cant = r.meta["case"]["cantilever"]
     if s["z_cs"] is None:
         return None
+    if cant["shape"] == "flat":
+        return np.full_like(r_axis, s["z_cs"])
     if cant["shape"] == "sphere":
         rc = cant["tip_radius_m"]
         rr = np.clip(r_axis, -rc, rc)
         return s["z_cs"] - np.sqrt(rc ** 2 - rr ** 2)
-    if cant["shape"] != "flat":
-        return None
-    return np.full_like(r_axis, s["z_cs"])
+    if cant["shape"] == "paraboloid":
+        return s["z_cs"] + r_axis ** 2 / (2 * cant["tip_radius_m"])
+    if cant["shape"] == "ellipsoid":
+        a, c = cant.get("tip_semi_axis_radial_m"), cant.get("tip_semi_axis_vertical_m")
+        if not (a and c):
+            return None
+        rr = np.clip(r_axis, -a, a)
+        return s["z_cs"] + c * (1 - np.sqrt(1 - (rr / a) ** 2))
+    return None
 
 
 def no_shapes(ax, r):
