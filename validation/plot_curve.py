@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Plots an afmshell curve directory: F against Delta_C with the asymptotes of the paper
-(Reissner eqn 13b, pressure-dominated eqn 17b), the buckling point, and the shapes.
+(Reissner eqn 13b, pressure-dominated eqn 17b, and for a shell with a thickness Pogorelov eqn 14
+and the buckling point of eqn 15), afmshell's buckling point, and the shapes.
 
 Usage: plot_curve.py DIR      (reads DIR/curve.csv, DIR/metadata.json, DIR/shapes/*.csv)
 Writes DIR/curve.png and, when shapes exist, DIR/shapes.png.
@@ -41,6 +42,12 @@ def main(d):
     eq17 = [(8 * math.sqrt(chi * kb) * (x * 0.5e-9) / R0 + 4 * math.pi * chi * R0 * (x * 0.5e-9 / R0) ** 3) * 1e9
             for x in dc]  # eqn (17b), Delta = Delta_C / 2
     ax.plot(dc, eq17, "g:", lw=1.5, label="Reissner + cubic, eqn (17b)")
+    h = shell.get("thickness_m") or 0.0
+    if h > 0:  # eqn (14), Pogorelov, and eqn (15), buckling at Delta = 2.5 h (Delta_C = 5 h)
+        ax.plot(dc, [22.6 * math.sqrt(x * 0.5e-9 / h) * kb / R0 * 1e9 for x in dc], "r--", lw=1,
+                label="Pogorelov, eqn (14)")
+        if 5 * h * 1e9 <= max(dc):
+            ax.axvline(5 * h * 1e9, color="r", ls=":", lw=0.8, label=r"eqn (15): $\Delta = 2.5\,h$")
     b = meta.get("buckling")
     if b:
         ax.plot([b["delta_c_m"] * 1e9], [b["force_N"] * 1e9], "ro", label="buckling")
