@@ -420,7 +420,9 @@ class PairComparison:
             rows.append(Row(claim1, same, "slope ratio %.3f" % ratio, rel(ratio, 1.0),
                             verdict_rel(ratio, 1.0, TOL_ASYMPTOTIC)))
         else:
-            rows.append(pending(claim1, same, "fewer than 3 points in the linear window of one of the curves"))
+            short = [x for x in (r, o) if not x.reissner]
+            rows.append(pending(claim1, same, "; ".join("fewer than 3 points in the linear window of %s: %s"
+                                                        % (x.name, x.why_not()) for x in short)))
         common = min(r.reached, o.reached)
         if common < 0.1 * 2 * r.radius:
             rows.append(pending(claim2, "lower force at large Delta_C",
