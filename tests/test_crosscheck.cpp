@@ -99,6 +99,48 @@ TEST(Crosscheck, IdenticalCurvesGiveZero) {
   EXPECT_FALSE(d.agree());
 }
 
+TEST(Crosscheck, InterpolatedPointsAreFlaggedAndTheirErrorAllowed) {
+  // A sample interpolated along a traced curve carries its interpolation-error estimate: the
+  // allowance at that point is the tolerance plus that estimate, the report names the point,
+  // and a difference beyond tolerance + estimate still disagrees.
+  analysis::SampledCurve a;
+  a.label = "a";
+  for (int i = 1; i <= 10; ++i) {
+    a.delta_c.push_back(i * 1e-8);
+    a.force.push_back(1e-9 * i);
+  }
+  analysis::SampledCurve b = a;
+  b.label = "b";
+  b.interpolated_at.assign(10, false);
+  b.interpolation_error.assign(10, 0.0);
+  b.interpolated_at[3] = true;
+  b.interpolation_error[3] = 0.2e-9; // 2 % of F_max
+  b.force[3] += 0.15e-9;             // 1.5 % of F_max: beyond the tolerance, within tolerance + estimate
+  const auto c = analysis::compare_curves(a, b, 5e-3);
+  EXPECT_NEAR(c.max_df_rel, 0.015, 1e-12);
+  EXPECT_EQ(c.interpolated_points, 1);
+  ASSERT_EQ(c.allowance.size(), 10u);
+  EXPECT_NEAR(c.allowance[3], 5e-3 * 1e-8 + 0.2e-9, 1e-21);
+  EXPECT_NEAR(c.allowance[2], 5e-3 * 1e-8, 1e-21);
+  EXPECT_TRUE(c.agree());
+  const std::string rep = analysis::format_report(c);
+  EXPECT_NE(rep.find("interpolated"), std::string::npos) << rep;
+  const auto j = analysis::to_json(c);
+  EXPECT_EQ(j["interpolated_points"].get<int>(), 1);
+  EXPECT_TRUE(j["curve"][3]["interpolated"].get<bool>());
+  EXPECT_FALSE(j["curve"][2]["interpolated"].get<bool>());
+  // beyond tolerance + estimate: disagree, parting there
+  b.force[3] += 0.2e-9; // 3.5 % against an allowance of 2.5 %
+  const auto d = analysis::compare_curves(a, b, 5e-3);
+  EXPECT_FALSE(d.agree());
+  ASSERT_TRUE(d.parting_delta_c);
+  EXPECT_DOUBLE_EQ(*d.parting_delta_c, a.delta_c[3]);
+  // the same difference at an exact point disagrees at once
+  b = a;
+  b.force[3] += 0.15e-9;
+  EXPECT_FALSE(analysis::compare_curves(a, b, 5e-3).agree());
+}
+
 TEST(Crosscheck, ShootingAndFemAgreeOnShortDefinity) {
   const model::Case c = short_definity();
   auto shoot = testcases::trace(c, kPoints, c.run.tolerance, 0, "odeint");
@@ -112,6 +154,11 @@ TEST(Crosscheck, ShootingAndFemAgreeOnShortDefinity) {
   const auto sf = analysis::sample_curve(*fem->solver, fem->model, fem->curve, grid, "fem", &uf);
   EXPECT_EQ(ss.interpolated, 0);
   EXPECT_EQ(sf.interpolated, 0);
+  ASSERT_EQ(sf.how.size(), grid.size());
+  for (size_t k = 0; k < grid.size(); ++k) {
+    EXPECT_FALSE(sf.interpolated_at[k]);
+    EXPECT_EQ(sf.interpolation_error[k], 0.0);
+  }
   auto cmp = analysis::compare_curves(ss, sf, 5e-3);
   ASSERT_GT(us.size(), 0);
   ASSERT_GT(uf.size(), 0);

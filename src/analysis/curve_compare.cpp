@@ -137,6 +137,128 @@ bool is_force_name(const std::string& n) { return n == "force" || n == "load" ||
 
 } // namespace
 
+namespace {
+/// First bracket [i-1, i] of the traced points that contains d (Delta_C^), or 0 if none.
+size_t first_bracket(const path::ForceCurve& c, double d) {
+  const auto& p = c.points;
+  for (size_t i = 1; i < p.size(); ++i)
+    if ((p[i - 1].delta_c - d) * (p[i].delta_c - d) <= 0 && p[i - 1].delta_c != p[i].delta_c) return i;
+  return 0;
+}
+
+/// Estimated error of linear interpolation of F at d within bracket [i-1, i]: max |F''| over
+/// the second divided differences of the neighbouring triples, times (d - a)(b - d) / 2.
+double interpolation_error(const path::ForceCurve& c, size_t i, double d) {
+  const auto& p = c.points;
+  auto dd2 = [&](size_t k) { // triple k-1, k, k+1
+    const double x0 = p[k - 1].delta_c, x1 = p[k].delta_c, x2 = p[k + 1].delta_c;
+    if (x0 == x1 || x1 == x2 || x0 == x2) return 0.0;
+    const double s01 = (p[k].obs.force - p[k - 1].obs.force) / (x1 - x0);
+    const double s12 = (p[k + 1].obs.force - p[k].obs.force) / (x2 - x1);
+    return std::abs(2.0 * (s12 - s01) / (x2 - x0));
+  };
+  double f2 = 0.0;
+  if (i >= 2) f2 = std::max(f2, dd2(i - 1));
+  if (i + 1 < p.size()) f2 = std::max(f2, dd2(i));
+  const double a = p[i - 1].delta_c, b = p[i].delta_c;
+  return 0.5 * f2 * std::abs((d - a) * (b - d));
+}
+} // namespace
+
+ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d) {
+  ExactSolve r;
+  const auto& p = curve.points;
+  if (p.empty()) {
+    r.how = "no traced point";
+    return r;
+  }
+  const path::Control target{path::ControlKind::CantileverPosition, curve.z_cs_zero - d};
+  // starting points: the bracket's ends, the nearer first (beyond the curve: its nearest end)
+  std::vector<size_t> starts;
+  if (const size_t i = first_bracket(curve, d); i > 0) {
+    const bool lower_nearer = std::abs(p[i - 1].delta_c - d) <= std::abs(p[i].delta_c - d);
+    starts = lower_nearer ? std::vector<size_t>{i - 1, i} : std::vector<size_t>{i, i - 1};
+  } else {
+    size_t best = 0;
+    for (size_t k = 0; k < p.size(); ++k)
+      if (std::abs(p[k].delta_c - d) < std::abs(p[best].delta_c - d)) best = k;
+    starts = {best};
+  }
+  std::string why;
+  auto done = [&](Eigen::VectorXd& u, const std::string& how) {
+    r.ok = true;
+    r.u = std::move(u);
+    r.obs = solver.observe(r.u);
+    r.how = how;
+    return r;
+  };
+  // The state interpolated linearly inside the bracket (the tracer's own secant predictor).
+  if (const size_t i = first_bracket(curve, d); i > 0) {
+    const double t = (d - p[i - 1].delta_c) / (p[i].delta_c - p[i - 1].delta_c);
+    Eigen::VectorXd u = p[i - 1].u + t * (p[i].u - p[i - 1].u);
+    ++r.newton_solves;
+    const auto sum = solver.solve(target, u);
+    if (sum.ok) return done(u, "from the state interpolated between points " + std::to_string(i - 1) + " and " +
+                                   std::to_string(i));
+    why = sum.message;
+  }
+  for (size_t k : starts) {
+    Eigen::VectorXd u = p[k].u;
+    ++r.newton_solves;
+    const auto sum = solver.solve(target, u);
+    if (sum.ok) return done(u, "from point " + std::to_string(k));
+    why = sum.message;
+  }
+  // Pole-height control inside the bracket (the tracer's own control, well posed where a fixed
+  // z_cs is not: across the force drop of buckling), secant on the pole height until z_cs is
+  // the target to 1e-12 R0.
+  if (const size_t i = first_bracket(curve, d); i > 0) {
+    Eigen::VectorXd ua = p[i - 1].u, ub = p[i].u;
+    double ca = solver.control_value(path::ControlKind::PoleHeight, ua), za = p[i - 1].obs.z_cs;
+    double cb = solver.control_value(path::ControlKind::PoleHeight, ub), zb = p[i].obs.z_cs;
+    for (int it = 0; it < 40 && za != zb; ++it) {
+      const double cn = cb + (target.value - zb) * (cb - ca) / (zb - za);
+      Eigen::VectorXd u = ub + ((cn - cb) / (cb - ca)) * (ub - ua);
+      ++r.newton_solves;
+      const auto sum = solver.solve({path::ControlKind::PoleHeight, cn}, u);
+      if (!sum.ok) { why = sum.message; break; }
+      const double zn = solver.control_value(path::ControlKind::CantileverPosition, u);
+      if (std::abs(zn - target.value) <= 1e-12)
+        return done(u, "by pole-height control between points " + std::to_string(i - 1) + " and " +
+                           std::to_string(i) + " (" + std::to_string(it + 1) + " secant steps, z_cs to 1e-12 R0)");
+      ua = std::move(ub); ca = cb; za = zb;
+      ub = std::move(u); cb = cn; zb = zn;
+    }
+  }
+  // Substeps in z_cs from the nearer start.
+  const size_t k0 = starts.front();
+  const double z0 = p[k0].obs.z_cs, z1 = target.value;
+  for (int n : {2, 4, 8, 16}) {
+    Eigen::VectorXd u = p[k0].u, u_prev = u;
+    double z_prev = z0;
+    bool ok = true;
+    for (int j = 1; j <= n && ok; ++j) {
+      const double z = z0 + (z1 - z0) * j / n;
+      Eigen::VectorXd guess = u;
+      if (j > 1) guess = u + (u - u_prev) * ((z - z_prev) / (z_prev - (z0 + (z1 - z0) * (j - 2) / n)));
+      ++r.newton_solves;
+      auto sum = solver.solve({path::ControlKind::CantileverPosition, z}, guess);
+      if (!sum.ok && j > 1) { // the extrapolation overshot: from the last state itself
+        guess = u;
+        ++r.newton_solves;
+        sum = solver.solve({path::ControlKind::CantileverPosition, z}, guess);
+      }
+      if (!sum.ok) { ok = false; why = sum.message; break; }
+      u_prev = u;
+      u = guess;
+      z_prev = z;
+    }
+    if (ok) return done(u, "from point " + std::to_string(k0) + " in " + std::to_string(n) + " substeps");
+  }
+  r.how = "every start failed (last: " + why + ")";
+  return r;
+}
+
 SampledCurve sample_curve(path::EquilibriumSolver& solver, const model::Model& m, const path::ForceCurve& curve,
                           const std::vector<double>& delta_c, const std::string& label, Eigen::VectorXd* last_u) {
   SampledCurve s;
@@ -144,28 +266,28 @@ SampledCurve sample_curve(path::EquilibriumSolver& solver, const model::Model& m
   s.buckling_known = true;
   if (curve.buckling.found) s.buckling_delta_c = curve.buckling.delta_c * m.scales.length;
   if (last_u) last_u->resize(0);
-  const double L = m.scales.length;
+  const double L = m.scales.length, Fs = m.scales.force();
   for (size_t k = 0; k < delta_c.size(); ++k) {
     const double d = delta_c[k] / L;
+    ExactSolve ex = solve_at_delta_c(solver, curve, d);
     std::optional<path::Observables> ob;
-    Eigen::VectorXd u;
-    if (!curve.points.empty()) {
-      size_t best = 0;
-      for (size_t i = 0; i < curve.points.size(); ++i)
-        if (curve.points[i].delta_c <= d + 1e-12) best = i;
-      u = curve.points[best].u;
-      const path::Control c{path::ControlKind::CantileverPosition, curve.z_cs_zero - d};
-      if (solver.solve(c, u).ok) ob = solver.observe(u);
-    }
-    if (!ob) {
-      u.resize(0);
+    double err = 0.0;
+    if (ex.ok) {
+      ob = ex.obs;
+    } else {
+      ex.u.resize(0);
       ob = interpolate(curve, d);
       if (!ob) throw std::runtime_error(label + ": Delta_C = " + std::to_string(delta_c[k]) +
                                         " m is outside the traced curve");
+      const size_t i = first_bracket(curve, d);
+      err = i > 0 ? interpolation_error(curve, i, d) * Fs : 0.0;
       ++s.interpolated;
     }
     push_observables(s, m, delta_c[k], *ob);
-    if (last_u && k + 1 == delta_c.size()) *last_u = u;
+    s.interpolated_at.push_back(!ex.ok);
+    s.interpolation_error.push_back(err);
+    s.how.push_back(ex.how);
+    if (last_u && k + 1 == delta_c.size()) *last_u = ex.u;
   }
   return s;
 }
@@ -271,10 +393,22 @@ CurveComparison compare_curves(const SampledCurve& a, const SampledCurve& b, dou
   if (!a.delta_c.empty()) c.shape_at_delta_c = a.delta_c.back();
   for (size_t i = 0; i < a.force.size(); ++i)
     c.f_scale = std::max({c.f_scale, std::abs(a.force[i]), std::abs(b.force[i])});
+  auto flag = [](const SampledCurve& s, size_t i) { return i < s.interpolated_at.size() && s.interpolated_at[i]; };
+  auto ierr = [](const SampledCurve& s, size_t i) {
+    return i < s.interpolation_error.size() ? s.interpolation_error[i] : 0.0;
+  };
   for (size_t i = 0; i < a.force.size(); ++i) {
     const double df = std::abs(a.force[i] - b.force[i]);
+    const bool interp = flag(a, i) || flag(b, i);
+    const double allow = tolerance * c.f_scale + ierr(a, i) + ierr(b, i);
+    c.interpolated.push_back(interp);
+    c.allowance.push_back(allow);
+    if (interp) ++c.interpolated_points;
     if (i == 0 || df > c.max_df) { c.max_df = df; c.max_df_at = a.delta_c[i]; }
-    if (!c.parting_delta_c && c.f_scale > 0 && df > tolerance * c.f_scale) c.parting_delta_c = a.delta_c[i];
+    if (df > allow) {
+      c.within_allowance = false;
+      if (!c.parting_delta_c) c.parting_delta_c = a.delta_c[i];
+    }
   }
   c.max_df_rel = c.f_scale > 0 ? c.max_df / c.f_scale : 0.0;
   c.buckling_known_a = a.buckling_known;
@@ -309,7 +443,12 @@ nlohmann::json to_json(const CurveComparison& c) {
   nlohmann::json j;
   j["a"] = c.a_label;
   j["b"] = c.b_label;
-  j["compared_at"] = "common Delta_C values, each curve solved exactly at z_cs = z_cs(F=0) - Delta_C";
+  j["compared_at"] = c.interpolated_points == 0
+                        ? "common Delta_C values, each curve solved exactly at z_cs = z_cs(F=0) - Delta_C"
+                        : "common Delta_C values, each curve solved exactly at z_cs = z_cs(F=0) - Delta_C except "
+                          "the points marked interpolated (linear along the traced curve; their estimated "
+                          "interpolation error is added to the allowance)";
+  j["interpolated_points"] = c.interpolated_points;
   j["points"] = c.delta_c.size();
   j["tolerance_rel_force"] = c.tolerance;
   j["agree"] = c.agree();
@@ -328,8 +467,14 @@ nlohmann::json to_json(const CurveComparison& c) {
                                                             {"rel", q.rel}, {"at_delta_c_m", q.at_delta_c}}
                                            : nlohmann::json("not available");
   nlohmann::json rows = nlohmann::json::array();
-  for (size_t i = 0; i < c.delta_c.size(); ++i)
-    rows.push_back({{"delta_c_m", c.delta_c[i]}, {"force_a_N", c.force_a[i]}, {"force_b_N", c.force_b[i]}});
+  for (size_t i = 0; i < c.delta_c.size(); ++i) {
+    nlohmann::json r = {{"delta_c_m", c.delta_c[i]}, {"force_a_N", c.force_a[i]}, {"force_b_N", c.force_b[i]}};
+    if (i < c.interpolated.size()) {
+      r["interpolated"] = static_cast<bool>(c.interpolated[i]);
+      r["allowance_N"] = c.allowance[i];
+    }
+    rows.push_back(r);
+  }
   j["curve"] = rows;
   return j;
 }
@@ -343,21 +488,36 @@ std::string format_report(const CurveComparison& c) {
   const double tol = c.tolerance * c.f_scale;
   for (size_t i = 0; i < c.delta_c.size(); ++i) {
     const double df = c.force_b[i] - c.force_a[i];
+    const bool interp = i < c.interpolated.size() && c.interpolated[i];
+    const double allow = i < c.allowance.size() ? c.allowance[i] : tol;
+    std::string mark = std::abs(df) > allow ? "  *" : "";
+    if (interp) {
+      char ib[96];
+      std::snprintf(ib, sizeof ib, "  (interpolated, allowance %.3g %% of F_max)", c.f_scale > 0 ? 100 * allow / c.f_scale : 0.0);
+      mark += ib;
+    }
     std::snprintf(buf, sizeof buf, "  %12.2f  %14.6g  %14.6g  %12.2e%s\n", c.delta_c[i] * 1e9, c.force_a[i] * 1e9,
-                  c.force_b[i] * 1e9, c.f_scale > 0 ? df / c.f_scale : 0.0, std::abs(df) > tol ? "  *" : "");
+                  c.force_b[i] * 1e9, c.f_scale > 0 ? df / c.f_scale : 0.0, mark.c_str());
     os << buf;
   }
   std::snprintf(buf, sizeof buf, "  tolerance: |dF| <= %.3g %% of F_max = %.4g nN (* marks points beyond it)\n",
                 100 * c.tolerance, tol * 1e9);
   os << buf;
+  if (c.interpolated_points > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "  %d of %zu points interpolated linearly along a traced curve (the exact solve failed from every "
+                  "start); at those the allowance is the tolerance plus the estimated interpolation error\n",
+                  c.interpolated_points, c.delta_c.size());
+    os << buf;
+  }
   std::snprintf(buf, sizeof buf, "  largest |dF| = %.4g nN = %.4g %% of F_max (%.4g nN) at Delta_C = %.2f nm\n",
                 c.max_df * 1e9, 100 * c.max_df_rel, c.f_scale * 1e9, c.max_df_at * 1e9);
   os << buf;
   if (c.parting_delta_c)
-    std::snprintf(buf, sizeof buf, "  the curves part at Delta_C = %.2f nm (first point with |dF| above the tolerance)\n",
+    std::snprintf(buf, sizeof buf, "  the curves part at Delta_C = %.2f nm (first point with |dF| above its allowance)\n",
                   *c.parting_delta_c * 1e9);
   else
-    std::snprintf(buf, sizeof buf, "  the curves do not part: |dF| within the tolerance at every point\n");
+    std::snprintf(buf, sizeof buf, "  the curves do not part: |dF| within the allowance at every point\n");
   os << buf;
   auto bk = [](bool known, const std::optional<double>& x) {
     char b[64];

@@ -4,9 +4,11 @@
 // is in SI units; the CLI lives in src/app/crosscheck_command.cpp.
 //
 // Curves are compared at common Delta_C values. A traced curve is sampled by solving exactly at
-// z_cs = z_cs(F = 0) - Delta_C (each curve with its own zero-force point, eqn 7), warm-started
-// from the nearest traced point below; only when that solve fails is the value interpolated
-// linearly along the traced curve (counted in SampledCurve::interpolated).
+// z_cs = z_cs(F = 0) - Delta_C (each curve with its own zero-force point, eqn 7), see
+// solve_at_delta_c(); only when every start fails is the value interpolated linearly along the
+// traced curve. Such a sample is flagged (SampledCurve::interpolated_at) and carries an estimate
+// of its interpolation error, which compare_curves() adds to the tolerance at that point and
+// the report prints: a fallback is never silent.
 #include <array>
 #include <optional>
 #include <string>
@@ -32,7 +34,34 @@ struct SampledCurve {
   bool buckling_known = false;                 ///< the source reports buckling at all
   std::optional<double> buckling_delta_c;      ///< [m]
   int interpolated = 0;                        ///< samples interpolated instead of solved
+  /// Per sample (empty for a CSV): true where the value was interpolated along the traced
+  /// curve, and the estimated error of that interpolation in F [N] (0 for exact solves):
+  /// max |F''| (d - a)(b - d) / 2 over the bracket [a, b], F'' from the second divided
+  /// differences of the traced points around it.
+  std::vector<bool> interpolated_at;
+  std::vector<double> interpolation_error;
+  std::vector<std::string> how; ///< per sample: ExactSolve::how (empty for a CSV)
 };
+
+/// One exact equilibrium at Delta_C^ = d on a traced curve (dimensionless), at the cantilever
+/// position z_cs(F = 0) - d. Guesses, in order, on the first bracket [i-1, i] of traced points
+/// that contains d (the branch the curve reaches d on):
+///  1. the state interpolated linearly between points i-1 and i (the tracer's own predictor);
+///  2. the bracket end nearer to d, then the other end;
+///  3. pole-height control (the tracer's control, well posed where a fixed z_cs is not), a
+///     secant on the pole height until z_cs is the target to 1e-12 R0;
+///  4. z_cs walked from the nearer end in 2, 4, 8, 16 substeps.
+/// Before 1. existed, a Newton solve at fixed z_cs from the nearest traced point *below* d failed
+/// on biSphere 1b at 12 points (17 nm apart: the film's force is stiff) and the comparison fell
+/// back to interpolation.
+struct ExactSolve {
+  bool ok = false;
+  Eigen::VectorXd u;
+  path::Observables obs;
+  std::string how;       ///< which guess converged, or why every one failed
+  int newton_solves = 0; ///< equilibrium solves spent
+};
+ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d);
 
 /// Samples a traced curve at the given Delta_C values [m] (see the header comment). When
 /// last_u is given it receives the solution at the last Delta_C (empty if that was interpolated).
@@ -64,13 +93,19 @@ struct CurveComparison {
   double f_scale = 0;   ///< largest |F| of either curve over the compared range [N]
   std::vector<double> delta_c, force_a, force_b; ///< the compared points
   double max_df = 0, max_df_rel = 0, max_df_at = 0;
-  std::optional<double> parting_delta_c; ///< first Delta_C with |dF| > tolerance * f_scale
+  std::optional<double> parting_delta_c; ///< first Delta_C with |dF| above its allowance
   bool buckling_known_a = false, buckling_known_b = false;
   std::optional<double> buckling_a, buckling_b; ///< Delta_C at buckling [m]
   std::optional<double> shape_distance;         ///< [m], filled by the caller (profile_distance)
   double shape_at_delta_c = 0;                  ///< [m], the last compared Delta_C
   std::vector<QuantityDiff> others; ///< P_G and the five energies
-  bool agree() const { return !delta_c.empty() && max_df_rel <= tolerance; }
+  /// Per point: interpolated in a or b (not solved exactly), and the allowance |dF| must meet:
+  /// tolerance * f_scale plus both samples' interpolation-error estimates [N].
+  std::vector<bool> interpolated;
+  std::vector<double> allowance;
+  int interpolated_points = 0;
+  bool within_allowance = true; ///< |dF| <= allowance at every point
+  bool agree() const { return !delta_c.empty() && within_allowance; }
 };
 
 /// Compares two curves sampled at the same Delta_C values (throws otherwise).

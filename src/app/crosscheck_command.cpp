@@ -48,6 +48,21 @@ Traced trace(const model::Case& c, const model::Model& m) {
   return t;
 }
 
+/// Samples whose exact solve needed pole-height control or substeps, or failed (and were
+/// interpolated), one line each.
+void print_solve_notes(const analysis::SampledCurve& s) {
+  for (size_t i = 0; i < s.how.size(); ++i) {
+    const bool interp = i < s.interpolated_at.size() && s.interpolated_at[i];
+    if (!interp && s.how[i].find("substeps") == std::string::npos && s.how[i].find("pole-height") == std::string::npos)
+      continue;
+    if (interp)
+      std::printf("  note: %s at Delta_C = %.2f nm INTERPOLATED along its curve (estimated error %.3g nN): %s\n",
+                  s.label.c_str(), s.delta_c[i] * 1e9, s.interpolation_error[i] * 1e9, s.how[i].c_str());
+    else
+      std::printf("  note: %s at Delta_C = %.2f nm solved %s\n", s.label.c_str(), s.delta_c[i] * 1e9, s.how[i].c_str());
+  }
+}
+
 double curve_end(const Traced& t, const model::Model& m) {
   return t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * m.scales.length;
 }
@@ -86,9 +101,8 @@ int run_crosscheck(CrosscheckOptions o) {
       cmp.shape_distance = analysis::profile_distance(a.solver->profile(ua), b.solver->profile(ub)) * L;
     extra = {{"complete", {{a.name, a.curve.complete}, {b.name, b.curve.complete}}},
              {"interpolated_samples", {{a.name, sa.interpolated}, {b.name, sb.interpolated}}}};
-    if (sa.interpolated + sb.interpolated > 0)
-      std::printf("  note: %d + %d samples interpolated along the curve (exact solve failed)\n", sa.interpolated,
-                  sb.interpolated);
+    print_solve_notes(sa);
+    print_solve_notes(sb);
     if (!a.curve.complete || !b.curve.complete)
       std::printf("  note: a curve stopped early; compared up to Delta_C = %.1f nm only\n", end * 1e9);
   } else {
@@ -106,11 +120,13 @@ int run_crosscheck(CrosscheckOptions o) {
                   o.against.c_str(), end * 1e9);
     if (external->delta_c.empty()) throw std::runtime_error(o.against + ": no point within afmshell's curve");
     auto sa = analysis::sample_curve(*a.solver, m, a.curve, external->delta_c, "afmshell-" + a.name);
+    print_solve_notes(sa);
     cmp = analysis::compare_curves(sa, *external, o.tolerance);
     extra = {{"complete", a.curve.complete}, {"against", o.against}, {"points_outside_range", dropped},
              {"interpolated_samples", sa.interpolated}};
   }
-  std::printf("  compared at common Delta_C values, each afmshell curve solved exactly at z_cs = z_cs(F=0) - Delta_C\n");
+  std::printf("  compared at common Delta_C values, each afmshell curve solved exactly at z_cs = z_cs(F=0) - Delta_C%s\n",
+              cmp.interpolated_points > 0 ? " (except the points marked interpolated)" : "");
   std::cout << analysis::format_report(cmp);
   std::filesystem::create_directories(o.out_dir);
   nlohmann::json j = analysis::to_json(cmp);
