@@ -1,33 +1,125 @@
-// Shooting against the spline FEM on the thin polymer shell that buckles (PAH/PSS, Fig. 4),
-// through `afmshell crosscheck`: forces within 0.5 % of the largest force over the whole curve
-// (issue 4) and the same buckling point (within one step).
+// Shooting against the spline FEM through `afmshell crosscheck` (issue 4, "what it must show"):
+// forces within 0.5 % of the largest force over the whole curve and the same buckling point
+// (within one comparison step), every sample solved exactly (no interpolation fallback).
+//  - PAH/PSS (Fig. 4): the thin polymer shell that buckles; the case as it is, 12 points.
+//  - biSphere, Table 1b: buckles at ~63 nm; 12 points to 120 nm (the case runs to 200 nm; the
+//    truncation keeps the test fast and still covers 55 nm of the post-buckling branch), with
+//    the Odeint integrator (the CVODES curve is the same to ~1e-6, ConsistencyCurve tests).
+//  - MF capsule, Fig. 11 (both parameter sets): liquid-filled, no buckling; up to 70 nm only:
+//    both solvers' curves stall at ~76-79 nm (a known path-following limit worked on
+//    separately, not a disagreement), so the cross-check covers only where they run.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <nlohmann/json.hpp>
 
-TEST(CrosscheckCurve, ShootingAndFemAgreeOnPAHPSS) {
-  const auto dir = std::filesystem::temp_directory_path() / ("afm_xc_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(AFM_BINARY) + " crosscheck " + AFM_SOURCE_DIR +
-                          "/cases/pahpss_fig4.toml --points 12 --out " + dir.string() + " > /dev/null 2>&1";
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("afm_xc_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// cases/<stem>.toml with the [run] lines that start with the given keys replaced.
+fs::path case_with(const fs::path& dir, const std::string& stem, const std::map<std::string, std::string>& run) {
+  std::ifstream in(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
+  std::ostringstream out;
+  std::string line;
+  while (std::getline(in, line)) {
+    for (const auto& [key, text] : run)
+      if (line.rfind(key, 0) == 0) line = text;
+    out << line << "\n";
+  }
+  const fs::path p = dir / (stem + ".toml");
+  std::ofstream(p) << out.str();
+  return p;
+}
+
+/// Runs the crosscheck, returns its JSON (the exit code must be 0: agreement).
+nlohmann::json crosscheck(const fs::path& toml, const fs::path& dir, const std::string& extra = "") {
+  const std::string cmd = std::string(AFM_BINARY) + " crosscheck '" + toml.string() + "' " + extra + " --out '" +
+                          (dir / "out").string() + "' > '" + (dir / "stdout.txt").string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
+  std::ifstream so(dir / "stdout.txt");
+  std::stringstream text;
+  text << so.rdbuf();
+  std::printf("%s", text.str().c_str());
+  EXPECT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 0);
-  std::ifstream f(dir / "crosscheck.json");
-  ASSERT_TRUE(f.good());
-  const auto j = nlohmann::json::parse(f);
+  std::ifstream f(dir / "out" / "crosscheck.json");
+  EXPECT_TRUE(f.good());
+  if (!f.good()) return {};
+  return nlohmann::json::parse(f);
+}
+
+void expect_agreement(const nlohmann::json& j) {
+  ASSERT_FALSE(j.is_null());
   EXPECT_TRUE(j["agree"].get<bool>());
   EXPECT_LT(j["max_dF_rel"].get<double>(), 5e-3);
-  EXPECT_GT(j["max_dF_rel"].get<double>(), 0.0);
-  ASSERT_FALSE(j["buckling"].is_null());
+  EXPECT_GT(j["max_dF_rel"].get<double>(), 0.0); // two discretisations, never identical
+  EXPECT_EQ(j["interpolated_points"].get<int>(), 0);
+  EXPECT_TRUE(j["run"]["complete"]["shooting"].get<bool>());
+  EXPECT_TRUE(j["run"]["complete"]["fem"].get<bool>());
+}
+} // namespace
+
+TEST(CrosscheckCurve, ShootingAndFemAgreeOnPAHPSS) {
+  const auto dir = scratch("pahpss");
+  const auto j = crosscheck(fs::path(AFM_SOURCE_DIR) / "cases/pahpss_fig4.toml", dir, "--points 12");
+  expect_agreement(j);
+  ASSERT_FALSE(j["buckling"]["difference_m"].is_null());
   const double db = std::abs(j["buckling"]["difference_m"].get<double>());
   EXPECT_LT(db, 300e-9 / 12); // within one comparison step of 25 nm
   std::printf("PAH/PSS shooting vs FEM: max |dF| / F_max = %.2e, buckling points differ by %.3g nm\n",
               j["max_dF_rel"].get<double>(), db * 1e9);
+  fs::remove_all(dir);
+}
+
+TEST(CrosscheckCurve, ShootingAndFemAgreeOnBiSphereTable1b) {
+  const auto dir = scratch("bisphere");
+  const auto toml = case_with(dir, "bisphere_table1b",
+                              {{"max_deformation", "max_deformation = \"120 nm\""},
+                               {"points", "points = 12\nintegrator = \"odeint\""}});
+  const auto j = crosscheck(toml, dir);
+  expect_agreement(j);
+  // the buckling point of Table 1b (~66 nm in the paper) is inside the compared range
+  ASSERT_FALSE(j["buckling"]["a_delta_c_m"].is_null());
+  const double bs = j["buckling"]["a_delta_c_m"].get<double>();
+  EXPECT_GT(bs, 40e-9);
+  EXPECT_LT(bs, 90e-9);
+  ASSERT_FALSE(j["buckling"]["difference_m"].is_null());
+  const double db = std::abs(j["buckling"]["difference_m"].get<double>());
+  EXPECT_LT(db, 120e-9 / 12); // within one comparison step of 10 nm
+  std::printf("biSphere 1b shooting vs FEM: max |dF| / F_max = %.2e, buckling at %.2f nm, difference %.3g nm\n",
+              j["max_dF_rel"].get<double>(), bs * 1e9, db * 1e9);
+  fs::remove_all(dir);
+}
+
+TEST(CrosscheckCurve, ShootingAndFemAgreeOnMFCapsulesUpTo70nm) {
+  for (const char* stem : {"mf_fig11_mercade", "mf_fig11_eqn17"}) {
+    SCOPED_TRACE(stem);
+    const auto dir = scratch(stem);
+    const auto toml = case_with(dir, stem,
+                                {{"max_deformation", "max_deformation = \"70 nm\""},
+                                 {"points", "points = 10\nintegrator = \"odeint\""}});
+    const auto j = crosscheck(toml, dir);
+    expect_agreement(j);
+    // neither buckles (a thick liquid-filled capsule); both must say so
+    EXPECT_TRUE(j["buckling"]["a_delta_c_m"].is_null());
+    EXPECT_TRUE(j["buckling"]["b_delta_c_m"].is_null());
+    std::printf("%s to 70 nm: shooting vs FEM max |dF| / F_max = %.2e\n", stem, j["max_dF_rel"].get<double>());
+    fs::remove_all(dir);
+  }
 }
