@@ -25,3 +25,8 @@ if(AFM_BUILD_TESTS)
     message(STATUS "validation: ${AFM_VALIDATION_PYTHON} not found, reproduce_fast_cases test not added")
   endif()
 endif()
+
+# The FEM's mesh-refinement study (docs/validation.md, "FEM mesh refinement at fixed Delta_C").
+add_executable(mesh_refinement mesh_refinement.cpp)
+target_link_libraries(mesh_refinement PRIVATE afm_core)
+target_compile_definitions(mesh_refinement PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
