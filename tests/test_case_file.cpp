@@ -368,7 +368,7 @@ TEST(CaseFileErrors, WallShapes) {
   expect_error(replaced(kMinimal, "[cantilever]\n", "[cantilever]\nshape = \"sphere\"\n"),
                {"[cantilever] tip_radius is missing"});
   expect_error(replaced(kMinimal, "[cantilever]\n", "[cantilever]\nshape = \"cone\"\n"),
-               {"[cantilever] shape = \"cone\": must be \"flat\" or \"sphere\""});
+               {"[cantilever] shape = \"cone\": must be \"flat\", \"sphere\", \"paraboloid\" or \"ellipsoid\""});
   expect_error(kMinimal +
                    "[substrate]\nshape = \"sphere\"\ntip_radius = \"1 um\"\nw0 = \"1e-4 N/m\"\n"
                    "delta_a = \"50 nm\"\n",

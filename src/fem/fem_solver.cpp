@@ -59,9 +59,8 @@ bool fields(const model::Model& m, double s0, const T* q, const T& zcs, Fields<T
   f.Kphi = f.spsi / sn - 1.0;
   f.W = m.law.energy(f.ls, f.lphi);
   f.Wb = m.bending.energy(f.Ks, f.Kphi);
-  m.cantilever.interaction(q[PR], q[PZ], zcs, f.wc, f.wc_r, f.wc_z);
-  m.substrate.interaction(q[PR], q[PZ], T(0.0), f.ws, f.ws_r, f.ws_z);
-  return true;
+  return m.cantilever.interaction(q[PR], q[PZ], zcs, f.wc, f.wc_r, f.wc_z) &&
+         m.substrate.interaction(q[PR], q[PZ], T(0.0), f.ws, f.ws_r, f.ws_z);
 }
 
 /// The part of the density that carries the constitutive laws and the potentials. For the
@@ -79,7 +78,7 @@ bool energies(const model::Model& m, double s0, const T* q, T& ls, T& W, T& Wb, 
   const T Ks = (q[PZ1] * q[PR2] - q[PR1] * q[PZ2]) / l2 - 1.0;
   const T Kphi = -q[PZ1] / (ls * sn) - 1.0;
   T dc, dcr, dcz, ds, dsr, dsz;
-  m.cantilever.gap(q[PR], q[PZ], q[PZCS], dc, dcr, dcz);
+  if (!m.cantilever.gap(q[PR], q[PZ], q[PZCS], dc, dcr, dcz)) return false;
   m.substrate.gap(q[PR], q[PZ], T(0.0), ds, dsr, dsz);
   if constexpr (is_hyper_dual<T>::value) {
     using H2 = HyperDual<2>;
@@ -209,7 +208,7 @@ Eigen::VectorXd FemSolver::transfer(const FemSolver& from, const Eigen::VectorXd
 }
 
 double FemSolver::wall_offset() const {
-  return m_.cantilever.shape == model::WallShape::Sphere ? m_.cantilever.Rc : 0.0;
+  return m_.cantilever.apex_offset();
 }
 
 Eigen::VectorXd FemSolver::sphere_guess(const path::Control& c) const {

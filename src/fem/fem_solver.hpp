@@ -80,7 +80,7 @@ class FemSolver final : public path::EquilibriumSolver {
     const Dof& d = map_[static_cast<size_t>(c)][static_cast<size_t>(j)];
     return d.index < 0 ? 0.0 : d.factor * u(d.index);
   }
-  double wall_offset() const; ///< Rc for a spherical tip, 0 for a flat cantilever
+  double wall_offset() const; ///< z_cs above the cantilever's lowest point (Wall::apex_offset)
   Eigen::VectorXd row_scales() const;
 
   const model::Model& m_;

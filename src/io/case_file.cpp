@@ -379,22 +379,49 @@ FluidSpec read_fluid(const Section& s) {
 // ---------------------------------------------------------------------------------------
 // [cantilever], [substrate]
 
-const Keys kWallKeys{"shape", "tip_radius", "potential", "w0", "delta_a", "hamaker"};
+const Keys kWallKeys{"shape",     "tip_radius", "tip_semi_axis_radial", "tip_semi_axis_vertical",
+                     "potential", "w0",         "delta_a",              "hamaker"};
 
-void read_shape(const Section& s, WallSpec& wall, bool may_be_sphere) {
+/// A tip length at `key`: required, > 0; `meaning` says what it is.
+double read_tip_length(const Section& s, std::string_view key, std::string_view meaning) {
+  const double v = s.required_quantity(key, Dimension::Length, meaning);
+  s.check(key, v > 0, "must be > 0 (" + std::string(meaning) + ")");
+  return v;
+}
+
+void read_shape(const Section& s, WallSpec& wall, bool may_be_tip) {
   using model::WallShape;
-  wall.shape =
-      s.choice("shape", {{"flat", WallShape::Flat}, {"sphere", WallShape::Sphere}}, wall.shape);
-  if (!may_be_sphere)
+  wall.shape = s.choice("shape",
+                        {{"flat", WallShape::Flat},
+                         {"sphere", WallShape::Sphere},
+                         {"paraboloid", WallShape::Paraboloid},
+                         {"ellipsoid", WallShape::Ellipsoid}},
+                        wall.shape);
+  if (!may_be_tip)
     s.check("shape", wall.shape == WallShape::Flat,
             "must be \"flat\": the substrate is the plane z = 0");
-  if (wall.shape == WallShape::Flat) {
-    s.forbid("tip_radius", "it is the radius of shape = \"sphere\"");
-    return;
+  if (wall.shape != WallShape::Sphere && wall.shape != WallShape::Paraboloid)
+    s.forbid("tip_radius", "it is the radius of shape = \"sphere\" or \"paraboloid\"");
+  if (wall.shape != WallShape::Ellipsoid) {
+    s.forbid("tip_semi_axis_radial", "it is a semi-axis of shape = \"ellipsoid\"");
+    s.forbid("tip_semi_axis_vertical", "it is a semi-axis of shape = \"ellipsoid\"");
   }
-  wall.tip_radius =
-      s.required_quantity("tip_radius", Dimension::Length, "the radius Rc of the sphere");
-  s.check("tip_radius", wall.tip_radius > 0, "must be > 0");
+  switch (wall.shape) {
+    case WallShape::Flat: return;
+    case WallShape::Sphere:
+      wall.tip_radius = read_tip_length(s, "tip_radius", "the radius Rc of the sphere");
+      return;
+    case WallShape::Paraboloid:
+      wall.tip_radius =
+          read_tip_length(s, "tip_radius", "the apex radius of curvature Rc of the paraboloid");
+      return;
+    case WallShape::Ellipsoid:
+      wall.tip_semi_axis_radial =
+          read_tip_length(s, "tip_semi_axis_radial", "the horizontal semi-axis a of the ellipsoid");
+      wall.tip_semi_axis_vertical =
+          read_tip_length(s, "tip_semi_axis_vertical", "the vertical semi-axis c of the ellipsoid");
+      return;
+  }
 }
 
 /// `"-1e-10 J"` for the value `"1e-10 J"`: the spelling a positive Hamaker constant needs.
@@ -437,9 +464,9 @@ void read_potential(const Section& s, WallSpec& wall) {
   s.check("delta_a", wall.delta_a > 0, "must be > 0");
 }
 
-WallSpec read_wall(const Section& s, bool may_be_sphere) {
+WallSpec read_wall(const Section& s, bool may_be_tip) {
   WallSpec wall;
-  read_shape(s, wall, may_be_sphere);
+  read_shape(s, wall, may_be_tip);
   read_potential(s, wall);
   return wall;
 }
@@ -450,6 +477,8 @@ WallSpec read_substrate(const Section& s, const WallSpec& cantilever) {
   WallSpec substrate = cantilever;
   substrate.shape = model::WallShape::Flat;
   substrate.tip_radius = 0.0;
+  substrate.tip_semi_axis_radial = 0.0;
+  substrate.tip_semi_axis_vertical = 0.0;
   return substrate;
 }
 

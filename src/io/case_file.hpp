@@ -5,7 +5,9 @@
 //   [shell]       radius, law, youngs_modulus + thickness | area_dilatation_modulus +
 //                 bending_modulus, poisson_ratio, mooney_rivlin_b, skalak_c, surface_tension
 //   [fluid]       kind, polytropic_exponent, ambient_pressure                 (optional)
-//   [cantilever]  shape, tip_radius, potential, w0 + delta_a | hamaker
+//   [cantilever]  shape (flat | sphere | paraboloid | ellipsoid), tip_radius (sphere,
+//                 paraboloid) | tip_semi_axis_radial + tip_semi_axis_vertical (ellipsoid),
+//                 potential, w0 + delta_a | hamaker
 //   [substrate]   as [cantilever] but flat          (optional; default: the cantilever's
 //                                                   potential on a flat wall)
 //   [run]         max_deformation, max_force, points, solver, integrator, tolerance,

@@ -29,9 +29,21 @@ std::string potential_name(model::PotentialKind k) {
 }
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+std::string shape_name(model::WallShape s) {
+  switch (s) {
+    case model::WallShape::Flat: return "flat";
+    case model::WallShape::Sphere: return "sphere";
+    case model::WallShape::Paraboloid: return "paraboloid";
+    case model::WallShape::Ellipsoid: return "ellipsoid";
+  }
+  return "?";
+}
+
 nlohmann::json wall_json(const model::WallSpec& w) {
-  return {{"shape", w.shape == model::WallShape::Flat ? "flat" : "sphere"},
+  return {{"shape", shape_name(w.shape)},
           {"tip_radius_m", w.tip_radius},
+          {"tip_semi_axis_radial_m", w.tip_semi_axis_radial},
+          {"tip_semi_axis_vertical_m", w.tip_semi_axis_vertical},
           {"potential", potential_name(w.potential)},
           {"w0_N_per_m", w.w0},
           {"delta_a_m", w.delta_a},

@@ -10,7 +10,7 @@ namespace afm::model {
 
 enum class LawKind { NeoHookean, MooneyRivlin, Skalak, Hookean };
 enum class PotentialKind { AttractiveRepulsive, Hamaker, None };
-enum class WallShape { Flat, Sphere };
+enum class WallShape { Flat, Sphere, Paraboloid, Ellipsoid };
 enum class FluidKind { Gas, Liquid };
 
 struct ShellSpec {
@@ -34,7 +34,9 @@ struct FluidSpec {
 
 struct WallSpec {
   WallShape shape = WallShape::Flat;
-  double tip_radius = 0.0;                     ///< Rc [m], sphere only
+  double tip_radius = 0.0;             ///< Rc [m]: sphere radius, or paraboloid apex radius
+  double tip_semi_axis_radial = 0.0;   ///< a [m], ellipsoid
+  double tip_semi_axis_vertical = 0.0; ///< c [m], ellipsoid
   PotentialKind potential = PotentialKind::AttractiveRepulsive;
   double w0 = 0.0;                             ///< depth of eqn (1) [N/m]
   double delta_a = 0.0;                        ///< deltaA of eqn (1) [m]

@@ -32,6 +32,23 @@ Potential make_potential(const WallSpec& w, double chi, double R0, const std::st
   return p;
 }
 
+/// The general tip of a paraboloid or ellipsoid cantilever, lengths / R0.
+TipProfile make_tip(const WallSpec& w, double R0) {
+  TipProfile t;
+  if (w.shape == WallShape::Paraboloid) {
+    require(w.tip_radius > 0, "[cantilever] tip_radius must be > 0 for a paraboloid tip");
+    t.kind = TipProfile::Kind::Paraboloid;
+    t.Rc = w.tip_radius / R0;
+  } else if (w.shape == WallShape::Ellipsoid) {
+    require(w.tip_semi_axis_radial > 0 && w.tip_semi_axis_vertical > 0,
+            "[cantilever] tip_semi_axis_radial and tip_semi_axis_vertical must be > 0 for an ellipsoid tip");
+    t.kind = TipProfile::Kind::Ellipsoid;
+    t.a = w.tip_semi_axis_radial / R0;
+    t.c = w.tip_semi_axis_vertical / R0;
+  }
+  return t;
+}
+
 } // namespace
 
 bool Model::symmetric() const {
@@ -77,6 +94,7 @@ Model make_model(const Case& c) {
 
   m.cantilever.side = WallSide::Upper;
   m.cantilever.shape = c.cantilever.shape;
+  m.cantilever.tip = make_tip(c.cantilever, R0);
   if (c.cantilever.shape == WallShape::Sphere) {
     require(c.cantilever.tip_radius > 0, "[cantilever] tip_radius must be > 0 for a spherical tip");
     m.cantilever.Rc = c.cantilever.tip_radius / R0;

@@ -32,7 +32,7 @@ struct Model {
   MembraneLaw law;
   BendingLaw bending;
   double gamma = 0; ///< surface tension gamma^
-  Wall cantilever;  ///< upper wall, position z_cs (flat: its plane; sphere: its centre)
+  Wall cantilever;  ///< upper wall, position z_cs (flat: its plane; sphere: its centre; general tip: its apex)
   Wall substrate;   ///< lower wall, the plane z = 0
   FluidLaw fluid;
   Groups groups;

@@ -203,9 +203,8 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
 
 bool Tracer::approach_repulsive(std::vector<CurvePoint>& approach) {
   // A purely repulsive potential (eqn 2) has no zero-force point: Delta_C is measured from
-  // geometric contact of the undeformed sphere, z_cs = 2 (+ Rc for a spherical tip).
-  const double Rc = m_.cantilever.shape == model::WallShape::Sphere ? m_.cantilever.Rc : 0.0;
-  curve_.z_cs_zero = 2.0 + Rc;
+  // geometric contact of the undeformed sphere, the tip's apex at z = 2.
+  curve_.z_cs_zero = 2.0 + m_.cantilever.apex_offset();
   // Start where the force on the undeformed sphere, ~ 2 pi c / gap^2 with c = -A / (12 pi),
   // is 1e-4 of the Reissner force at the end of the curve, and halve the pole gap until the
   // cantilever passes z_cs_zero.

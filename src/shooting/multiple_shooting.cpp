@@ -60,7 +60,7 @@ ShootingSolver::ShootingSolver(const model::Model& m, ShootingSettings s)
 
 Eigen::VectorXd ShootingSolver::sphere_guess(const path::Control& c) const {
   // The undeformed unit sphere with equal films at both poles, placed for the control.
-  const double Rc = m_.cantilever.shape == model::WallShape::Sphere ? m_.cantilever.Rc : 0.0;
+  const double Rc = m_.cantilever.apex_offset();
   double gap = 0.0; // film at each pole
   switch (c.kind) {
     case path::ControlKind::PoleGap: gap = c.value; break;
@@ -240,11 +240,11 @@ int ShootingSolver::residual(const path::Control& c, const Eigen::VectorXd& u, E
 }
 
 path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd& u) {
-  const double Rc = m_.cantilever.shape == model::WallShape::Sphere ? m_.cantilever.Rc : 0.0;
+  const double Rc = m_.cantilever.apex_offset();
   if (c.kind == path::ControlKind::CantileverPosition && !(c.value - Rc > 0.0)) {
     path::SolveSummary bad;
-    bad.message = "the cantilever (z_cs = " + std::to_string(c.value) + " R0, tip radius " + std::to_string(Rc) +
-                  " R0) would lie below the substrate z = 0";
+    bad.message = "the cantilever (z_cs = " + std::to_string(c.value) + " R0, its lowest point at z = " +
+                  std::to_string(c.value - Rc) + " R0) would lie below the substrate z = 0";
     return bad;
   }
   Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
