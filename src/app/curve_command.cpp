@@ -35,6 +35,7 @@ struct CurveOptions {
   int elements = 0; ///< FEM elements; > 0 overrides segments (the FEM reads them as its element count)
   bool plot = true;
   bool quiet = false;
+  bool verbose = false;
 };
 
 std::string nm_label(double meters) {
@@ -72,6 +73,7 @@ int run_curve(CurveOptions o) {
       std::fprintf(stderr, "\r  %5.1f%%  Delta_C = %8.2f nm  F = %10.4g nN   ", 100.0 * frac,
                    frac * c.run.max_deformation * 1e9, ob.force * Fs * 1e9);
     };
+  if (o.verbose) ps.log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   if (!o.quiet)
     std::printf("afmshell curve: %s  (kb^ = %.3g, PA^ = %.3g, W0^ = %.3g, %s solver, %d unknowns)\n",
                 c.name.c_str(), m.groups.kb_hat, m.groups.PA_hat, m.groups.W0_hat, solver->name().c_str(),
@@ -143,6 +145,7 @@ void add_curve_command(CLI::App& app) {
       ->check(CLI::Range(4, 20000));
   sub->add_flag("!--no-plot", opts->plot, "do not call validation/plot_curve.py");
   sub->add_flag("--quiet,-q", opts->quiet, "print nothing but errors");
+  sub->add_flag("--verbose,-v", opts->verbose, "log every equilibrium solve of the path following to stderr");
   sub->callback([opts]() {
     if (opts->elements > 0) opts->segments = opts->elements;
     const int rc = run_curve(*opts);

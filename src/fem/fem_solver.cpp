@@ -217,6 +217,8 @@ Eigen::VectorXd FemSolver::sphere_guess(const path::Control& c) const {
   double zcs = c.value;
   if (c.kind == path::ControlKind::PoleGap) zcs = 2.0 + 2.0 * c.value + off;
   if (c.kind == path::ControlKind::PoleHeight) zcs = 2.0 * c.value - 2.0 + off;
+  if (c.kind == path::ControlKind::SouthPoleHeight) zcs = 2.0 + 2.0 * c.value + off;
+  if (c.kind == path::ControlKind::Arclength) return c.origin;
   const double gap = 0.5 * (zcs - off - 2.0);
   const double zc = gap + 1.0; // centre height
   Eigen::VectorXd u(n_unknowns());
@@ -361,6 +363,10 @@ bool FemSolver::residual(const path::Control& c, const Eigen::VectorXd& u, Eigen
   switch (c.kind) {
     case path::ControlKind::CantileverPosition: F(Z) = u(Z) - c.value; break;
     case path::ControlKind::PoleHeight: F(Z) = zp - c.value; break;
+    case path::ControlKind::SouthPoleHeight: F(Z) = coefficient(u, 1, static_cast<int>(map_[1].size()) - 1) - c.value; break;
+    case path::ControlKind::Arclength: // unit weights: coefficients and z_cs are all lengths ~ R0
+      F(Z) = c.direction.normalized().dot(u - c.origin);
+      break;
     case path::ControlKind::PoleGap: {
       using D = Dual<2>;
       D delta, dr, dz;
@@ -397,6 +403,13 @@ bool FemSolver::residual(const path::Control& c, const Eigen::VectorXd& u, Eigen
   switch (c.kind) {
     case path::ControlKind::CantileverPosition: t.emplace_back(Z, Z, 1.0); break;
     case path::ControlKind::PoleHeight: t.emplace_back(Z, zp_index, 1.0); break;
+    case path::ControlKind::SouthPoleHeight: t.emplace_back(Z, map_[1].back().index, map_[1].back().factor); break;
+    case path::ControlKind::Arclength: {
+      const Eigen::VectorXd w = c.direction.normalized();
+      for (Eigen::Index j = 0; j < w.size(); ++j)
+        if (w(j) != 0.0) t.emplace_back(Z, j, w(j));
+      break;
+    }
     case path::ControlKind::PoleGap:
       t.emplace_back(Z, zp_index, gap_d[0]);
       t.emplace_back(Z, Z, gap_d[1]);
@@ -426,6 +439,12 @@ path::SolveSummary FemSolver::solve(const path::Control& c, Eigen::VectorXd& u) 
   path::SolveSummary sum;
   if (u.size() != n_unknowns()) {
     sum.message = "fem: the guess has the wrong size";
+    return sum;
+  }
+  if (c.kind == path::ControlKind::Arclength &&
+      (c.origin.size() != n_unknowns() || c.direction.size() != n_unknowns() || !(c.direction.norm() > 0.0))) {
+    sum.message = "fem: arclength control needs an origin and a non-zero direction of " + std::to_string(n_unknowns()) +
+                  " unknowns";
     return sum;
   }
   const Eigen::VectorXd D = row_scales();
@@ -656,6 +675,8 @@ double FemSolver::control_value(path::ControlKind kind, const Eigen::VectorXd& u
   switch (kind) {
     case path::ControlKind::CantileverPosition: return zcs;
     case path::ControlKind::PoleHeight: return zp;
+    case path::ControlKind::SouthPoleHeight: return coefficient(u, 1, static_cast<int>(map_[1].size()) - 1);
+    case path::ControlKind::Arclength: return 0.0; // not a function of u alone
     case path::ControlKind::PoleGap: {
       double d, dr, dz;
       m_.cantilever.gap(0.0, zp, zcs, d, dr, dz);

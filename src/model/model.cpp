@@ -20,7 +20,7 @@ Potential make_potential(const WallSpec& w, double chi, double R0, const std::st
       require(w.delta_a > 0, "[" + section + "] delta_a must be > 0 for the attractive-repulsive potential");
       p.W0 = w.w0 / chi;
       p.dA = w.delta_a / R0;
-      p.delta_reg = 0.15 * p.dA;
+      p.delta_reg = 0.03 * p.dA;
       break;
     case PotentialKind::Hamaker:
       require(w.hamaker < 0, "[" + section + "] hamaker must be < 0 (eqn 2: A < 0 repels)");

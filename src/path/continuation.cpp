@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace afm::path {
 namespace {
@@ -18,10 +19,18 @@ class Tracer {
   bool solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                 std::string& why);
   bool acceptable(const Observables& o, std::string& why) const;
-  bool find_zero_force(const CurvePoint& before, const CurvePoint& after, CurvePoint& root);
+  void log_solve(const Control& c, const SolveSummary& sum, const Observables* o) const;
+  bool find_zero_force(ControlKind kind, const CurvePoint& before, const CurvePoint& after, CurvePoint& root);
   bool approach_adhesive(std::vector<CurvePoint>& approach);
   bool approach_repulsive(std::vector<CurvePoint>& approach);
+  bool approach_asymmetric(std::vector<CurvePoint>& approach);
   void record_contact(CurvePoint p);
+  /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
+  /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
+  /// a floor) and the step rejected when it moves z_cs by more than max_dz.
+  bool arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
+                      std::string& why);
+  bool run_arclength_branch();
 
   EquilibriumSolver& solver_;
   const model::Model& m_;
@@ -43,11 +52,26 @@ bool Tracer::acceptable(const Observables& o, std::string& why) const {
   return true;
 }
 
+void Tracer::log_solve(const Control& c, const SolveSummary& sum, const Observables* o) const {
+  if (!s_.log) return;
+  static const char* names[] = {"z_cs", "pole gap", "pole height", "south pole", "arclength"};
+  char line[256];
+  if (o)
+    std::snprintf(line, sizeof line, "solve %-11s = %.9g: ok, %d iterations; z_cs %.9g F %.6g south pole %.6g",
+                  names[static_cast<int>(c.kind)], c.value, sum.iterations, o->z_cs, o->force, o->south_pole_height);
+  else
+    std::snprintf(line, sizeof line, "solve %-11s = %.9g: FAILED after %d iterations (", names[static_cast<int>(c.kind)],
+                  c.value, sum.iterations);
+  s_.log(o ? std::string(line) : line + sum.message + ")");
+}
+
 bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                       std::string& why) {
   // Secant predictor in the control parameter from the last two points.
   Eigen::VectorXd u;
-  if (history.empty()) {
+  if (c.kind == ControlKind::Arclength) {
+    u = c.origin;
+  } else if (history.empty()) {
     u = solver_.sphere_guess(c);
   } else {
     u = history[0]->u;
@@ -66,6 +90,7 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
   if (!sum.ok) {
     ++curve_.failed_solves;
     why = sum.message;
+    log_solve(c, sum, nullptr);
     return false;
   }
   try {
@@ -75,18 +100,19 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
     why = e.what();
     return false;
   }
+  log_solve(c, sum, &out.obs);
   if (!acceptable(out.obs, why)) { ++curve_.failed_solves; return false; }
   out.u = u;
   out.control = c.kind;
   return true;
 }
 
-bool Tracer::find_zero_force(const CurvePoint& before, const CurvePoint& after, CurvePoint& root) {
-  // Illinois (modified regula falsi) on the pole height between F < 0 and F >= 0. It ends
+bool Tracer::find_zero_force(ControlKind kind, const CurvePoint& before, const CurvePoint& after, CurvePoint& root) {
+  // Illinois (modified regula falsi) on a pole height between F < 0 and F >= 0. It ends
   // when F is below the integration noise of the force or the bracket is far below deltaA.
   CurvePoint a = before, b = after;
-  double ca = solver_.control_value(ControlKind::PoleHeight, a.u);
-  double cb = solver_.control_value(ControlKind::PoleHeight, b.u);
+  double ca = solver_.control_value(kind, a.u);
+  double cb = solver_.control_value(kind, b.u);
   double fa = a.obs.force, fb = b.obs.force;
   // It ends on the position, not on |F|: near F = 0 the slope dF/dz is set by the film and is
   // far smaller than on the curve, so a small |F| can still leave z_cs(F = 0) off by more than
@@ -100,7 +126,7 @@ bool Tracer::find_zero_force(const CurvePoint& before, const CurvePoint& after, 
     const double c = cb - fb * (cb - ca) / (fb - fa);
     CurvePoint p;
     std::string why;
-    if (!solve_at({ControlKind::PoleHeight, c}, {&b, &a}, p, why)) break;
+    if (!solve_at({kind, c}, {&b, &a}, p, why)) break;
     const double f = p.obs.force;
     if (std::abs(f) < std::abs(root.obs.force)) root = p;
     const double moved = std::abs(c - cb);
@@ -152,6 +178,23 @@ void Tracer::record_contact(CurvePoint p) {
   if (s_.progress) s_.progress(curve_.points.back().delta_c / s_.max_deformation, curve_.points.back().obs);
 }
 
+bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
+                            std::string& why) {
+  Control c;
+  c.kind = ControlKind::Arclength;
+  c.direction = b.u - a.u;
+  for (int half = 0; half <= s_.max_halvings; ++half, alpha *= 0.5) {
+    c.origin = b.u + alpha * c.direction;
+    if (!solve_at(c, {&b, &a}, out, why)) continue;
+    if (std::abs(out.obs.z_cs - b.obs.z_cs) > max_dz) {
+      why = "the arclength step moved z_cs by more than " + std::to_string(max_dz) + " R0";
+      continue;
+    }
+    return true;
+  }
+  return false;
+}
+
 /// Two pole-gap-controlled predecessors of the next approach point.
 static std::vector<const CurvePoint*> last_two(const std::vector<CurvePoint>& v) {
   std::vector<const CurvePoint*> h;
@@ -173,20 +216,22 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
     }
     approach.push_back(std::move(p));
   }
-  // 2. Pole-height control down to the zero-force point, located as a root.
+  // 2. The north-pole height as control down to the zero-force point, located as a root.
+  if (!m_.symmetric()) return approach_asymmetric(approach);
+  const ControlKind kind = ControlKind::PoleHeight;
   double h = std::min(0.1 * dA, s_.max_deformation / std::max(1, s_.points - 1));
   for (int guard = 0; guard < 2000; ++guard) {
     const CurvePoint& last = approach.back();
-    const double c = solver_.control_value(ControlKind::PoleHeight, last.u) - h;
+    const double c = solver_.control_value(kind, last.u) - h;
     CurvePoint p;
-    if (!solve_at({ControlKind::PoleHeight, c}, last_two(approach), p, why)) {
+    if (!solve_at({kind, c}, last_two(approach), p, why)) {
       h *= 0.5;
       if (h < 1e-6 * dA) { curve_.reason = "approach stalled before contact: " + why; return false; }
       continue;
     }
     if (last.obs.force < 0.0 && p.obs.force >= 0.0) {
       CurvePoint root;
-      if (!find_zero_force(last, p, root)) {
+      if (!find_zero_force(kind, last, p, root)) {
         curve_.reason = "the zero-force point could not be located";
         return false;
       }
@@ -196,6 +241,49 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
     }
     approach.push_back(std::move(p));
     h = std::min(h * 1.5, 0.2 * dA);
+  }
+  curve_.reason = "no zero-force point found on the approach";
+  return false;
+}
+
+bool Tracer::approach_asymmetric(std::vector<CurvePoint>& approach) {
+  // With different walls the shell hangs stretched between the two films at the end of the
+  // pole-gap approach. Held at its north pole it would let go of the substrate (and reach the
+  // zero force of a shell hanging from the cantilever alone); held at its south pole it meets a
+  // fold where that pole's film stops thinning. Pseudo-arclength steps in (solution, z_cs) go
+  // on from the pole-gap secant until the force changes sign; the zero-force point is then a
+  // root in z_cs, where both films carry the shell.
+  std::string why;
+  double alpha = 1.0;
+  const double max_dz = 0.2 * std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
+  for (int guard = 0; guard < 2000; ++guard) {
+    const CurvePoint& a = approach[approach.size() - 2];
+    const CurvePoint& b = approach.back();
+    CurvePoint p;
+    if (!arclength_step(a, b, alpha, max_dz, p, why)) {
+      curve_.reason = "approach stalled before contact (arclength): " + why;
+      return false;
+    }
+    if (p.obs.south_pole_height > 5.0 * m_.substrate.potential.dA) {
+      curve_.reason = "approach left the substrate (south-pole film " +
+                      std::to_string(p.obs.south_pole_height / m_.substrate.potential.dA) +
+                      " deltaA): the path from equal films is the bridge between the walls that is unstable to "
+                      "vertical translation, and it ends on a shell hanging from the cantilever";
+      return false;
+    }
+    if (b.obs.force < 0.0 && p.obs.force >= 0.0) {
+      CurvePoint root;
+      if (!find_zero_force(ControlKind::CantileverPosition, b, p, root)) {
+        curve_.reason = "the zero-force point could not be located";
+        return false;
+      }
+      curve_.z_cs_zero = root.obs.z_cs;
+      record_contact(std::move(root));
+      return true;
+    }
+    const double dz = std::abs(p.obs.z_cs - b.obs.z_cs);
+    approach.push_back(std::move(p));
+    alpha = std::min(1.5, dz > 0.0 ? 0.8 * max_dz / dz : 1.5);
   }
   curve_.reason = "no zero-force point found on the approach";
   return false;
@@ -245,6 +333,10 @@ ForceCurve Tracer::run() {
                  approach.end());
   curve_.approach = std::move(approach);
   if (!ok) return curve_;
+  if (s_.continuation == Continuation::Arclength) {
+    run_arclength_branch();
+    return curve_;
+  }
   const double target = s_.max_deformation / std::max(1, s_.points - 1);
   double h = target;
 
@@ -310,6 +402,70 @@ ForceCurve Tracer::run() {
   }
   curve_.reason = "step limit reached before max_deformation";
   return curve_;
+}
+
+bool Tracer::run_arclength_branch() {
+  // Pseudo-arclength steps in (solution, z_cs) from the zero-force point. The first secant is
+  // one natural pole-height step; later steps aim at a change of Delta_C of `target` (at most
+  // doubling or halving), and a fold shows as Delta_C reversing (record_contact).
+  const double target = s_.max_deformation / std::max(1, s_.points - 1);
+  std::string why;
+  {
+    const CurvePoint& z = curve_.points.back();
+    CurvePoint p;
+    const double c0 = solver_.control_value(ControlKind::PoleHeight, z.u);
+    bool ok = false;
+    for (double dz = target; !ok && dz > 1e-4 * target; dz *= 0.5)
+      ok = solve_at({ControlKind::PoleHeight, c0 - dz}, {&z}, p, why);
+    if (!ok) {
+      curve_.reason = "no first step beyond the zero-force point: " + why;
+      return false;
+    }
+    record_contact(std::move(p));
+  }
+  double alpha = 1.0;
+  size_t stall_mark = curve_.points.size();
+  double stall_dc = curve_.points.back().delta_c;
+  const int max_steps = 50 * std::max(10, s_.points);
+  for (int step = 0; step < max_steps; ++step) {
+    if (curve_.points.size() >= stall_mark + 50) {
+      if (curve_.points.back().delta_c - stall_dc < target) {
+        curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) +
+                        ": 50 arclength steps advanced Delta_C by less than one target step";
+        return false;
+      }
+      stall_mark = curve_.points.size();
+      stall_dc = curve_.points.back().delta_c;
+    }
+    const CurvePoint& a = curve_.points[curve_.points.size() - 2];
+    const CurvePoint& b = curve_.points.back();
+    CurvePoint p;
+    if (!arclength_step(a, b, alpha, 4.0 * target, p, why)) {
+      curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
+      return false;
+    }
+    const double achieved = std::abs((curve_.z_cs_zero - p.obs.z_cs) - b.delta_c);
+    if (curve_.z_cs_zero - p.obs.z_cs >= s_.max_deformation) {
+      CurvePoint endp;
+      const Control c{ControlKind::CantileverPosition, curve_.z_cs_zero - s_.max_deformation};
+      if (solve_at(c, {&p, &b}, endp, why) || solve_at(c, {&b}, endp, why)) record_contact(std::move(endp));
+      else record_contact(std::move(p));
+      curve_.complete = true;
+      curve_.reason = "reached max_deformation";
+      return true;
+    }
+    record_contact(std::move(p));
+    if (s_.max_force && curve_.points.back().obs.force >= *s_.max_force) {
+      curve_.complete = true;
+      curve_.reason = "reached max_force";
+      return true;
+    }
+    // the next secant is this step: scale it toward a Delta_C change of `target`
+    const double scale = achieved > 0.0 ? target / achieved : 2.0;
+    alpha = std::clamp(scale, 0.5, 2.0);
+  }
+  curve_.reason = "step limit reached before max_deformation";
+  return false;
 }
 
 } // namespace

@@ -23,13 +23,20 @@
 
 namespace afm::path {
 
+/// How the contact branch is followed: natural steps in the north-pole height (falling back
+/// to z_cs), or pseudo-arclength steps in (solution, z_cs), which pass folds in z_cs.
+enum class Continuation { Natural, Arclength };
+
 struct PathSettings {
+  Continuation continuation = Continuation::Natural;
   double max_deformation = 0.05;        ///< Delta_C^ at which the curve ends
   std::optional<double> max_force;      ///< F^ at which it ends earlier
   int points = 100;                     ///< target number of points on the contact branch
   int approach_steps = 8;
   int max_halvings = 8;
   std::function<void(double fraction, const Observables&)> progress;
+  /// One line per solve (phase, control, outcome), for `afmshell curve --verbose`.
+  std::function<void(const std::string&)> log;
 };
 
 struct CurvePoint {
@@ -54,7 +61,8 @@ struct ForceCurve {
   CurveEvent buckling;               ///< end of the Reissner branch (see record_contact)
   CurveEvent ring_contact;           ///< first point whose contact is a ring around a dimple
   CurveEvent curvature_sign_change;  ///< first negative pole curvature
-  std::vector<double> limit_points;  ///< Delta_C^ where z_cs reversed (folds in z_cs)
+  std::vector<double> limit_points;  ///< Delta_C^ where z_cs reversed (folds in z_cs, where the
+                                     ///< Jacobian under z_cs control is singular)
   int solves = 0, failed_solves = 0;
 };
 

@@ -14,10 +14,18 @@ enum class ControlKind {
   CantileverPosition, ///< z_cs
   PoleGap,            ///< film thickness at the north pole
   PoleHeight,         ///< height of the north pole
+  SouthPoleHeight,    ///< height of the south pole above the substrate (its film, flat substrate)
+  Arclength,          ///< pseudo-arclength: the solution lies on a hyperplane (see Control)
 };
+/// What the equilibrium is solved for. For ControlKind::Arclength, `value` is unused and the
+/// control equation (Keller's pseudo-arclength condition, in the solver's scaled unknowns
+/// x = u / sigma) is
+///     (x - x_origin) . d / |d| = 0,   d = direction / sigma,
+/// so the load (z_cs is one of the unknowns) is free and folds in it are passed.
 struct Control {
   ControlKind kind = ControlKind::CantileverPosition;
   double value = 0.0;
+  Eigen::VectorXd origin, direction; ///< Arclength only: predicted point and secant direction
 };
 
 /// Dimensionless observables of one equilibrium (FORMULATION.md section 7).

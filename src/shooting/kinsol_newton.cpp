@@ -93,7 +93,9 @@ std::string fmt(double x) {
 
 } // namespace
 
-path::SolveSummary kinsol_solve(const ResidualFunction& fn, Eigen::VectorXd& u, const NewtonSettings& s) {
+/// One KINSOL run with the given global strategy (KIN_NONE: full Newton steps; KIN_LINESEARCH).
+static path::SolveSummary kinsol_attempt(const ResidualFunction& fn, Eigen::VectorXd& u, const NewtonSettings& s,
+                                  int strategy, int max_iterations) {
   path::SolveSummary out;
   const auto n = static_cast<sunindextype>(u.size());
   Bridge bridge;
@@ -118,8 +120,8 @@ path::SolveSummary kinsol_solve(const ResidualFunction& fn, Eigen::VectorXd& u, 
   KINSetMaxNewtonStep(h.mem, s.max_newton_step);
   KINSetFuncNormTol(h.mem, s.fnormtol);
   KINSetScaledStepTol(h.mem, s.scsteptol);
-  KINSetNumMaxIters(h.mem, s.max_iterations);
-  const int flag = KINSol(h.mem, h.u, KIN_LINESEARCH, h.scale, h.scale);
+  KINSetNumMaxIters(h.mem, max_iterations);
+  const int flag = KINSol(h.mem, h.u, strategy, h.scale, h.scale);
 
   long iters = 0;
   sunrealtype fnorm = 0;
@@ -147,6 +149,26 @@ path::SolveSummary kinsol_solve(const ResidualFunction& fn, Eigen::VectorXd& u, 
                   (bridge.last_error.empty() ? "" : " (" + bridge.last_error + ")");
   }
   return out;
+}
+
+path::SolveSummary kinsol_solve(const ResidualFunction& fn, Eigen::VectorXd& u, const NewtonSettings& s) {
+  // Full Newton steps first: the line search's merit ||F||_2 rises on the first step of many
+  // continuation steps (the matching residuals jump before they fall) and its backtracking
+  // then costs 5-10x the iterations. Only when full steps fail, the line search, from the
+  // same guess.
+  if (s.full_steps_first) {
+    Eigen::VectorXd trial = u;
+    path::SolveSummary full = kinsol_attempt(fn, trial, s, KIN_NONE, std::min(s.max_iterations, s.full_step_iterations));
+    if (full.ok) {
+      u = trial;
+      return full;
+    }
+    path::SolveSummary ls = kinsol_attempt(fn, u, s, KIN_LINESEARCH, s.max_iterations);
+    ls.iterations += full.iterations;
+    if (!ls.ok) ls.message += "; full Newton steps before: " + full.message;
+    return ls;
+  }
+  return kinsol_attempt(fn, u, s, KIN_LINESEARCH, s.max_iterations);
 }
 
 } // namespace afm::shooting

@@ -13,6 +13,8 @@ struct NewtonSettings {
   double scsteptol = 1e-14; ///< smallest scaled step
   int max_iterations = 40;
   double max_newton_step = 1e4;
+  bool full_steps_first = true; ///< try undamped Newton before the line search
+  int full_step_iterations = 12;
 };
 
 /// Residual and (when J != nullptr) Jacobian at u. Returns 0, > 0 recoverable, < 0 fatal.

@@ -59,12 +59,18 @@ ShootingSolver::ShootingSolver(const model::Model& m, ShootingSettings s)
 }
 
 Eigen::VectorXd ShootingSolver::sphere_guess(const path::Control& c) const {
-  // The undeformed unit sphere with equal films at both poles, placed for the control.
+  // The undeformed unit sphere with equal films at both poles, placed for the control. Pole to
+  // pole with adhesive walls this starts the approach on the branch stretched between the two
+  // films (a state unstable to vertical translation, but a regular root for Newton); it joins
+  // the adhered zero-force state. A start with the south pole already in the substrate's well
+  // is too far from the sphere for Newton (PLA, W0^ / kb^ ~ 140).
   const double Rc = m_.cantilever.apex_offset();
   double gap = 0.0; // film at each pole
   switch (c.kind) {
     case path::ControlKind::PoleGap: gap = c.value; break;
     case path::ControlKind::PoleHeight: gap = c.value - 2.0; break;
+    case path::ControlKind::SouthPoleHeight: gap = c.value; break;
+    case path::ControlKind::Arclength: return c.origin;
     case path::ControlKind::CantileverPosition: gap = 0.5 * (c.value - Rc - 2.0); break;
   }
   const double zeq = gap + 1.0;
@@ -185,6 +191,23 @@ void ShootingSolver::end_conditions(const path::Control& c, const Eigen::VectorX
       F(row) = u(G_ZP) - c.value;
       if (J) (*J)(row, G_ZP) = 1.0;
       break;
+    case path::ControlKind::Arclength: {
+      const Eigen::VectorXd d = c.direction.cwiseQuotient(sigma_u_);
+      const double norm = d.norm();
+      const Eigen::VectorXd w = d.cwiseQuotient(sigma_u_) / norm; // d/|d| in scaled x, as a row in u
+      F(row) = w.dot(u - c.origin);
+      if (J) J->row(row) = w.transpose();
+      break;
+    }
+    case path::ControlKind::SouthPoleHeight:
+      if (full_) {
+        F(row) = u(G_ZS) - c.value;
+        if (J) (*J)(row, G_ZS) = 1.0;
+      } else { // the mirror image of the north pole
+        F(row) = zcs - u(G_ZP) - c.value;
+        if (J) { (*J)(row, G_ZCS) = 1.0; (*J)(row, G_ZP) = -1.0; }
+      }
+      break;
     case path::ControlKind::PoleGap: {
       using D = Dual<2>;
       D delta, dr, dz;
@@ -245,6 +268,12 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     path::SolveSummary bad;
     bad.message = "the cantilever (z_cs = " + std::to_string(c.value) + " R0, its lowest point at z = " +
                   std::to_string(c.value - Rc) + " R0) would lie below the substrate z = 0";
+    return bad;
+  }
+  if (c.kind == path::ControlKind::Arclength &&
+      (c.origin.size() != n_ || c.direction.size() != n_ || !(c.direction.cwiseQuotient(sigma_u_).norm() > 0.0))) {
+    path::SolveSummary bad;
+    bad.message = "arclength control needs an origin and a non-zero direction of " + std::to_string(n_) + " unknowns";
     return bad;
   }
   Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
@@ -451,6 +480,8 @@ double ShootingSolver::control_value(path::ControlKind kind, const Eigen::Vector
   switch (kind) {
     case path::ControlKind::CantileverPosition: return u(G_ZCS);
     case path::ControlKind::PoleHeight: return u(G_ZP);
+    case path::ControlKind::SouthPoleHeight: return full_ ? u(G_ZS) : u(G_ZCS) - u(G_ZP);
+    case path::ControlKind::Arclength: return 0.0; // not a function of u alone
     case path::ControlKind::PoleGap: {
       double d, dr, dz;
       m_.cantilever.gap(0.0, u(G_ZP), u(G_ZCS), d, dr, dz);
