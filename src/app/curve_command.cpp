@@ -29,6 +29,7 @@ struct CurveOptions {
   std::string out_dir;
   std::string solver;
   std::string integrator;
+  std::string continuation; ///< natural | arclength; empty: the case's [run] continuation
   int points = 0;
   double tolerance = 0;
   int segments = -1;
@@ -52,6 +53,11 @@ int run_curve(CurveOptions o) {
     else throw std::invalid_argument("--solver " + o.solver + ": allowed: shooting, fem");
   }
   if (!o.integrator.empty()) c.run.integrator = o.integrator;
+  if (!o.continuation.empty()) {
+    if (o.continuation == "natural") c.run.continuation = model::ContinuationKind::Natural;
+    else if (o.continuation == "arclength") c.run.continuation = model::ContinuationKind::Arclength;
+    else throw std::invalid_argument("--continuation " + o.continuation + ": allowed: natural, arclength");
+  }
   if (o.points > 0) c.run.points = o.points;
   if (o.tolerance > 0) c.run.tolerance = o.tolerance;
   if (o.segments >= 0) c.run.segments = o.segments;
@@ -67,6 +73,8 @@ int run_curve(CurveOptions o) {
   ps.max_deformation = c.run.max_deformation / L;
   if (c.run.max_force) ps.max_force = *c.run.max_force / Fs;
   ps.points = c.run.points;
+  ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
+                                                                             : path::Continuation::Natural;
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   if (tty)
     ps.progress = [&](double frac, const path::Observables& ob) {
@@ -107,6 +115,11 @@ int run_curve(CurveOptions o) {
                   curve.buckling.force * Fs * 1e9);
     else
       std::printf("  no buckling up to the end of the curve\n");
+    if (!curve.limit_points.empty()) {
+      std::printf("  %zu limit point(s) (Delta_C reverses) at Delta_C =", curve.limit_points.size());
+      for (double d : curve.limit_points) std::printf(" %.2f", d * L * 1e9);
+      std::printf(" nm\n");
+    }
     if (curve.ring_contact.found)
       std::printf("  contact first a ring at Delta_C = %.1f nm\n", curve.ring_contact.delta_c * L * 1e9);
     if (curve.curvature_sign_change.found)
@@ -138,6 +151,9 @@ void add_curve_command(CLI::App& app) {
   sub->add_option("--out,-o", opts->out_dir, "output directory (default out/<case name>)");
   sub->add_option("--solver", opts->solver, "override [run] solver: shooting | fem");
   sub->add_option("--integrator", opts->integrator, "override [run] integrator: cvodes | odeint");
+  sub->add_option("--continuation", opts->continuation,
+                  "override [run] continuation: natural (pole-height steps) | arclength (pseudo-arclength "
+                  "steps in (solution, z_cs), passing folds in z_cs; limit points in metadata.json)");
   sub->add_option("--points", opts->points, "override [run] points (points on the contact branch)");
   sub->add_option("--tolerance", opts->tolerance, "override [run] tolerance (relative, segment integration)");
   sub->add_option("--segments", opts->segments, "override [run] segments (0 = automatic)");

@@ -486,7 +486,7 @@ WallSpec read_substrate(const Section& s, const WallSpec& cantilever) {
 // [run]
 
 const Keys kRunKeys{"max_deformation", "max_force", "points",   "solver",
-                    "integrator",      "tolerance", "segments", "snapshots"};
+                    "integrator",      "tolerance", "segments", "snapshots", "continuation"};
 
 /// The integer at `key`, `fallback` when absent, checked against `ok`.
 int read_count(const Section& s, std::string_view key, int fallback, bool (*ok)(long long),
@@ -505,6 +505,10 @@ void read_numerics(const Section& s, RunSpec& run) {
                         run.solver);
   run.integrator = s.choice<std::string_view>(
       "integrator", {{"cvodes", "cvodes"}, {"odeint", "odeint"}}, run.integrator);
+  run.continuation = s.choice("continuation",
+                              {{"natural", model::ContinuationKind::Natural},
+                               {"arclength", model::ContinuationKind::Arclength}},
+                              run.continuation);
   run.tolerance = s.quantity("tolerance", Dimension::Dimensionless).value_or(run.tolerance);
   s.check("tolerance", run.tolerance > 0 && run.tolerance <= 1e-2, "must be in (0, 1e-2]");
   run.segments = read_count(

@@ -150,7 +150,10 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
         {"ambient_pressure_Pa", cs.fluid.ambient_pressure}}},
       {"cantilever", wall_json(cs.cantilever)},
       {"substrate", wall_json(cs.substrate)},
-      {"run", {{"max_deformation_m", cs.run.max_deformation}, {"points", cs.run.points}}}};
+      {"run",
+       {{"max_deformation_m", cs.run.max_deformation},
+        {"points", cs.run.points},
+        {"continuation", cs.run.continuation == model::ContinuationKind::Arclength ? "arclength" : "natural"}}}};
   j["dimensionless_groups"] = {{"kb_hat", m.groups.kb_hat},     {"PA_hat", m.groups.PA_hat},
                                {"gamma_hat", m.groups.gamma_hat}, {"W0_hat", m.groups.W0_hat},
                                {"A_hat", m.groups.A_hat},       {"deltaA_hat", m.groups.dA_hat}};

@@ -44,6 +44,9 @@ struct WallSpec {
 };
 
 enum class SolverKind { Shooting, Fem };
+/// How the contact branch is followed (path::Continuation): natural steps in the north-pole
+/// height, or pseudo-arclength steps in (solution, z_cs) that pass folds in z_cs.
+enum class ContinuationKind { Natural, Arclength };
 
 struct RunSpec {
   double max_deformation = 0.0; ///< largest Delta_C [m]
@@ -51,6 +54,7 @@ struct RunSpec {
   int points = 100;             ///< number of points on the contact branch
   SolverKind solver = SolverKind::Shooting;
   std::string integrator = "cvodes"; ///< "cvodes" (BDF); others later
+  ContinuationKind continuation = ContinuationKind::Natural; ///< [run] continuation
   double tolerance = 1e-8;      ///< relative tolerance of the segment integration
   int segments = 0;             ///< 0: chosen from the groups
   std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (empty: 4 evenly spaced)
