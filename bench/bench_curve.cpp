@@ -4,7 +4,14 @@
 //   build/bench/bench_curve fem [case stem] [points] [repeats]
 //     the issue-4 benchmark: one full curve of one case (default definity_fig7, its own [run]
 //     points) with the shooting solver (CVODES and Odeint) and the FEM at 400 and 1600
-//     elements, in one run on one machine; wall and CPU time of each.
+//     elements, in one run on one machine; wall and CPU time of each;
+//   build/bench/bench_curve cases STEM [STEM ...]
+//     the issue-3 benchmark: the named cases (e.g. tabletennis_fig6 mf_fig11_mercade) with
+//     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
+//     Odeint, one curve each; wall and CPU time, where the curve ended and why.
+// Every solver is built by app::make_solver, the same function `afmshell curve` uses, and
+// only the path following (trace_curve) is timed: `afmshell curve` also solves the snapshot
+// shapes and writes the files, which this leaves out.
 #include <sys/resource.h>
 #include <chrono>
 #include <cstdio>
@@ -14,37 +21,19 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "app/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
-#include "fem/fem_solver.hpp"
-#include "shooting/multiple_shooting.hpp"
 
 using namespace afm;
 
 namespace {
-struct Timing { double best = 1e300; path::ForceCurve curve; int unknowns = 0; };
-
-Timing time_curve(const model::Case& c, const std::string& integrator, int points, int repeats) {
-  Timing t;
-  for (int r = 0; r < repeats; ++r) {
-    const model::Model m = model::make_model(c);
-    shooting::ShootingSettings s;
-    s.rtol = c.run.tolerance;
-    s.integrator = integrator;
-    s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
-    const auto t0 = std::chrono::steady_clock::now();
-    shooting::ShootingSolver solver(m, s);
-    path::PathSettings ps;
-    ps.max_deformation = c.run.max_deformation / c.shell.radius;
-    ps.points = points;
-    path::ForceCurve curve = path::trace_curve(solver, m, ps);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (secs < t.best) { t.best = secs; t.curve = std::move(curve); t.unknowns = solver.n_unknowns(); }
-  }
-  return t;
+model::Case load(const std::string& stem) {
+  return io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
 }
-} // namespace
 
 double cpu_seconds() {
   rusage u{};
@@ -53,75 +42,153 @@ double cpu_seconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+struct Timing {
+  double wall = 1e300, cpu = 0;
+  path::ForceCurve curve;
+  int unknowns = 0;
+};
+
+/// One full curve of case c (its [run] settings, with `points` if > 0), best of `repeats` by
+/// wall time; the solver comes from app::make_solver as in `afmshell curve`.
+Timing time_curve(model::Case c, int points, int repeats) {
+  if (points > 0) c.run.points = points;
+  Timing t;
+  for (int r = 0; r < repeats; ++r) {
+    const model::Model m = model::make_model(c);
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    nlohmann::json settings;
+    auto solver = app::make_solver(m, c, settings);
+    path::PathSettings ps;
+    ps.max_deformation = c.run.max_deformation / m.scales.length;
+    if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
+    ps.points = c.run.points;
+    path::ForceCurve curve = path::trace_curve(*solver, m, ps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = cpu_seconds() - c0;
+    if (wall < t.wall) {
+      t.wall = wall;
+      t.cpu = cpu;
+      t.curve = std::move(curve);
+      t.unknowns = settings.value("unknowns", 0);
+    }
+  }
+  return t;
+}
+
+double end_force(const path::ForceCurve& curve, const model::Model& m) {
+  return curve.points.empty() ? 0.0 : curve.points.back().obs.force * m.scales.force();
+}
+
+double max_force(const path::ForceCurve& curve, const model::Model& m) {
+  double f = 0;
+  for (const auto& p : curve.points) f = std::max(f, p.obs.force * m.scales.force());
+  return f;
+}
+
+/// "1.23 uN", "7.99 nN" ...
+std::string si_force(double f) {
+  char buf[32];
+  if (f >= 1e-3) std::snprintf(buf, sizeof buf, "%.4g mN", f * 1e3);
+  else if (f >= 1e-6) std::snprintf(buf, sizeof buf, "%.4g uN", f * 1e6);
+  else std::snprintf(buf, sizeof buf, "%.4g nN", f * 1e9);
+  return buf;
+}
+
+std::string si_length(double x) {
+  char buf[32];
+  if (x >= 1e-3) std::snprintf(buf, sizeof buf, "%.4g mm", x * 1e3);
+  else if (x >= 1e-6) std::snprintf(buf, sizeof buf, "%.4g um", x * 1e6);
+  else std::snprintf(buf, sizeof buf, "%.4g nm", x * 1e9);
+  return buf;
+}
+
 /// One full curve per solver on one case, in this process: wall and CPU time (best of repeats
 /// by wall time), solves, F at the end.
 int bench_fem(const std::string& stem, int points, int repeats) {
-  const model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
-  if (points <= 0) points = c.run.points;
-  const model::Model m = model::make_model(c);
-  const double R0 = c.shell.radius;
-  struct Run { std::string label; std::function<std::unique_ptr<path::EquilibriumSolver>()> make; };
+  const model::Case c0 = load(stem);
+  if (points <= 0) points = c0.run.points;
+  const model::Model m = model::make_model(c0);
+  const double R0 = c0.shell.radius;
+  struct Run { std::string label; model::Case c; };
   std::vector<Run> runs;
-  for (const char* integ : {"cvodes", "odeint"})
-    runs.push_back({std::string("shooting, ") + integ, [&c, &m, R0, integ]() -> std::unique_ptr<path::EquilibriumSolver> {
-                      shooting::ShootingSettings s;
-                      s.rtol = c.run.tolerance;
-                      s.integrator = integ;
-                      s.max_pole_deformation = 0.5 * c.run.max_deformation / R0;
-                      return std::make_unique<shooting::ShootingSolver>(m, s);
-                    }});
-  for (int E : {400, 1600})
-    runs.push_back({"FEM, " + std::to_string(E) + " elements", [&c, &m, R0, E]() -> std::unique_ptr<path::EquilibriumSolver> {
-                      fem::FemSettings s;
-                      s.elements = E;
-                      s.max_pole_deformation = 0.5 * c.run.max_deformation / R0;
-                      return std::make_unique<fem::FemSolver>(m, s);
-                    }});
+  for (const char* integ : {"cvodes", "odeint"}) {
+    model::Case c = c0;
+    c.run.solver = model::SolverKind::Shooting;
+    c.run.integrator = integ;
+    runs.push_back({std::string("shooting, ") + integ, c});
+  }
+  for (int E : {400, 1600}) {
+    model::Case c = c0;
+    c.run.solver = model::SolverKind::Fem;
+    c.run.segments = E;
+    runs.push_back({"FEM, " + std::to_string(E) + " elements", c});
+  }
   std::printf("%s, Delta_C to %.0f nm, %d target points, best of %d by wall time\n\n", stem.c_str(),
-              c.run.max_deformation * 1e9, points, repeats);
+              c0.run.max_deformation * 1e9, points, repeats);
   std::printf("| solver | points | solves | wall [s] | CPU [s] | F at the end [nN] | buckling Delta_C [nm] |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& r : runs) {
-    double best_wall = 1e300, best_cpu = 0;
-    path::ForceCurve best;
-    for (int k = 0; k < repeats; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpu_seconds();
-      auto solver = r.make();
-      path::PathSettings ps;
-      ps.max_deformation = c.run.max_deformation / R0;
-      ps.points = points;
-      path::ForceCurve curve = path::trace_curve(*solver, m, ps);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = cpu_seconds() - c0;
-      if (wall < best_wall) { best_wall = wall; best_cpu = cpu; best = std::move(curve); }
-    }
-    const double F = best.points.empty() ? 0.0 : best.points.back().obs.force * m.scales.force();
+    const Timing t = time_curve(r.c, points, repeats);
     char bk[32] = "none";
-    if (best.buckling.found) std::snprintf(bk, sizeof bk, "%.2f", best.buckling.delta_c * R0 * 1e9);
-    std::printf("| %s | %zu | %d | %.2f | %.2f | %.6g%s | %s |\n", r.label.c_str(), best.points.size(), best.solves,
-                best_wall, best_cpu, F * 1e9, best.complete ? "" : " (stopped)", bk);
+    if (t.curve.buckling.found) std::snprintf(bk, sizeof bk, "%.2f", t.curve.buckling.delta_c * R0 * 1e9);
+    std::printf("| %s | %zu | %d | %.2f | %.2f | %.6g%s | %s |\n", r.label.c_str(), t.curve.points.size(),
+                t.curve.solves, t.wall, t.cpu, end_force(t.curve, m) * 1e9, t.curve.complete ? "" : " (stopped)", bk);
     std::fflush(stdout);
   }
   return 0;
 }
 
+/// The named cases with their own [run] settings, CVODES and Odeint, one curve each.
+int bench_cases(const std::vector<std::string>& stems) {
+  std::printf("| case | integrator | points | unknowns | solves (failed) | wall [s] | CPU [s] | Delta_C reached | "
+              "F_max | buckling Delta_C | status |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& stem : stems) {
+    const model::Case c0 = load(stem);
+    const model::Model m = model::make_model(c0);
+    for (const char* integ : {"cvodes", "odeint"}) {
+      model::Case c = c0;
+      c.run.integrator = integ;
+      const Timing t = time_curve(c, 0, 1);
+      const double L = m.scales.length;
+      const double reached = t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * L;
+      const std::string bk = t.curve.buckling.found ? si_length(t.curve.buckling.delta_c * L) : "none";
+      std::printf("| %s | %s | %zu | %d | %d (%d) | %.2f | %.2f | %s | %s | %s | %s |\n", stem.c_str(), integ,
+                  t.curve.points.size(), t.unknowns, t.curve.solves, t.curve.failed_solves, t.wall, t.cpu,
+                  si_length(reached).c_str(), si_force(max_force(t.curve, m)).c_str(), bk.c_str(),
+                  t.curve.complete ? "complete" : ("stopped: " + t.curve.reason).c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+} // namespace
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "fem")
     return bench_fem(argc > 2 ? argv[2] : "definity_fig7", argc > 3 ? std::atoi(argv[3]) : 0,
                      argc > 4 ? std::atoi(argv[4]) : 1);
+  if (argc > 1 && std::string(argv[1]) == "cases") {
+    std::vector<std::string> stems(argv + 2, argv + argc);
+    if (stems.empty()) stems = {"tabletennis_fig6", "mf_fig11_mercade"};
+    return bench_cases(stems);
+  }
   const int points = argc > 1 ? std::atoi(argv[1]) : 200;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
-  std::printf("| case | integrator | points | unknowns | solves | best of %d [s] | F at the end [nN] |\n", repeats);
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("| case | integrator | points | unknowns | solves | best of %d [s] | CPU [s] | F at the end [nN] |\n",
+              repeats);
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const char* stem : {"definity_fig7", "pahpss_fig4"}) {
-    const model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
+    const model::Case c0 = load(stem);
+    const model::Model m = model::make_model(c0);
     for (const char* integ : {"cvodes", "odeint"}) {
-      const Timing t = time_curve(c, integ, points, repeats);
-      const model::Model m = model::make_model(c);
-      const double F = t.curve.points.empty() ? 0.0 : t.curve.points.back().obs.force * m.scales.force();
-      std::printf("| %s | %s | %zu | %d | %d | %.2f | %.6g%s |\n", stem, integ, t.curve.points.size(), t.unknowns,
-                  t.curve.solves, t.best, F * 1e9, t.curve.complete ? "" : " (stopped)");
+      model::Case c = c0;
+      c.run.integrator = integ;
+      const Timing t = time_curve(c, points, repeats);
+      std::printf("| %s | %s | %zu | %d | %d | %.2f | %.2f | %.6g%s |\n", stem, integ, t.curve.points.size(),
+                  t.unknowns, t.curve.solves, t.wall, t.cpu, end_force(t.curve, m) * 1e9,
+                  t.curve.complete ? "" : " (stopped)");
       std::fflush(stdout);
     }
   }

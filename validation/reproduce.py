@@ -401,38 +401,152 @@ class AbovePogorelov:
 
 @dataclass
 class PairComparison:
-    """Fig. 11: the eqn-17 pair matches the Mercade-Prieto pair's linear part, then falls below."""
+    """Fig. 11: the eqn-17 pair captures the linear (Reissner) part of the Mercade-Prieto pair's curve and
+    underestimates the force at larger deformations (section III-C; the paper does not say the two curves
+    coincide: with the Mercade-Prieto pair the simulation fits the experiment in both parts, with the
+    eqn-17 pair only in the linear part)."""
     other: str
     source: str
+
+    def numbers(self, r, all_results):
+        """pair_slope_ratio, pair_force_ratio_end (this case / the other) for expected.json."""
+        o = all_results.get(self.other)
+        if o is None or not (r.has_curve and o.has_curve):
+            return {}
+        n = {}
+        if r.reissner and o.reissner:
+            n["pair_slope_ratio"] = r.reissner["slope"] / o.reissner["slope"]
+        common = min(r.reached, o.reached)
+        if common >= 0.1 * 2 * r.radius:
+            n["pair_force_ratio_end"] = r.force_at(common) / o.force_at(common)
+            n["pair_common_delta_c_m"] = common
+        return n
 
     def rows(self, r, all_results):
         o = all_results.get(self.other)
         rows = []
-        claim1 = "same initial (Reissner) slope as %s, %s" % (self.other, self.source)
-        claim2 = "force below %s at large deformation, %s" % (self.other, self.source)
-        same = "equal slopes (E h^2 ratio %.3f)" % (r.eh2 / o.eh2) if (o and r.meta and o.meta) else "equal slopes"
+        claim1 = "same initial (Reissner) slope as %s, %s: 'accurately captures the linear regime'" % (
+            self.other, self.source)
+        claim2 = "force below %s at large deformation, %s: 'underestimating the force required to generate " \
+                 "larger deformations'" % (self.other, self.source)
+        same = "equal slopes (E h^2 ratio %.3f, eqn 13a)" % (r.eh2 / o.eh2) if (o and r.meta and o.meta) else \
+            "equal slopes"
         if o is None or not (r.has_curve and o.has_curve):
             why = r.why_not() if not r.has_curve else (o.why_not() if o else "%s not run" % self.other)
             return [pending(claim1, same, why), pending(claim2, "lower force", why)]
-        sa, sb = r.reissner, o.reissner
-        if sa and sb:
-            ratio = sa["slope"] / sb["slope"]
-            rows.append(Row(claim1, same, "slope ratio %.3f" % ratio, rel(ratio, 1.0),
-                            verdict_rel(ratio, 1.0, TOL_ASYMPTOTIC)))
+        n = self.numbers(r, all_results)
+        if "pair_slope_ratio" in n:
+            ratio = n["pair_slope_ratio"]
+            rows.append(Row(claim1, same, "slope ratio %.3f (%.4g / %.4g N/m)" % (
+                ratio, r.reissner["slope"], o.reissner["slope"]), rel(ratio, 1.0),
+                verdict_rel(ratio, 1.0, TOL_ASYMPTOTIC)))
         else:
             short = [x for x in (r, o) if not x.reissner]
             rows.append(pending(claim1, same, "; ".join("fewer than 3 points in the linear window of %s: %s"
                                                         % (x.name, x.why_not()) for x in short)))
-        common = min(r.reached, o.reached)
-        if common < 0.1 * 2 * r.radius:
+        if "pair_force_ratio_end" not in n:
+            common = min(r.reached, o.reached)
             rows.append(pending(claim2, "lower force at large Delta_C",
                                 "common range ends at Delta_C = %s (Delta_C/D0 = %.3f): %s"
                                 % (length(common), common / (2 * r.radius), r.reason or o.reason)))
         else:
-            fa, fb = r.force_at(common), o.force_at(common)
-            rows.append(Row(claim2, "lower force", "F ratio %.3f at Delta_C = %s" % (fa / fb, length(common)),
-                            "", "agrees" if fa < fb else "differs"))
+            common = n["pair_common_delta_c_m"]
+            f17 = (r.reissner_force(common) + r.cubic_force(common)) / (o.reissner_force(common) +
+                                                                       o.cubic_force(common))
+            rows.append(Row(claim2, "lower force; eqn (17b) gives the ratio %.3f" % f17,
+                            "F ratio %.3f at Delta_C = %s (Delta_C/D0 = %.2f; %s against %s)" % (
+                                n["pair_force_ratio_end"], length(common), common / (2 * r.radius),
+                                force(r.force_at(common)), force(o.force_at(common))),
+                            "", "agrees" if n["pair_force_ratio_end"] < 1 else "differs"))
         return rows
+
+
+@dataclass
+class NoDimple:
+    """Shapes: the contact stays flat (no inverted cap): at every shape the pole lies less than one
+    shell thickness below the highest point of the upper half (Fig. 11(b): elongated shapes, no buckling)."""
+    source: str
+
+    def numbers(self, r, _all):
+        if not (r.shapes and r.thickness):
+            return {}
+        return {"max_dimple_over_h": max(s["dimple"] for s in r.shapes) / r.thickness}
+
+    def rows(self, r, _all):
+        claim = "flat contact, no dimple at the shapes drawn, %s" % self.source
+        paper = "dimple depth < h"
+        if not r.has_curve or not r.shapes:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else "no shapes written")]
+        worst = max(r.shapes, key=lambda s: s["dimple"])
+        eq = ", ".join("%s" % length(s["data"]["r_m"].max()) for s in r.shapes)
+        code = "largest depth %s at Delta_C = %s (h = %s, %.3g h); equatorial radius %s at the shapes (R0 = %s)" % (
+            length(worst["dimple"]), length(worst["delta_c"]), length(r.thickness), worst["dimple"] / r.thickness,
+            eq, length(r.radius))
+        return [Row(claim, paper, code, "", "agrees" if worst["dimple"] < r.thickness else "differs")]
+
+
+@dataclass
+class StretchBendShares:
+    """Fig. 11(d): stretching and bending both dominant at small deformations (same order), stretching
+    dominating bending at large deformations."""
+    source: str
+
+    def _shares(self, r):
+        if not (r.has_curve and r.reissner):
+            return None
+        d, ws, wb = r.mono["delta_c_m"], r.energy("W_stretch_J"), r.energy("W_bend_J")
+        w = (d >= r.reissner["lo"]) & (d <= r.reissner["hi"])
+        if w.sum() < 3 or ws[-1] <= 0:
+            return None
+        return {"small": float(np.min(np.minimum(ws[w], wb[w]) / np.maximum(ws[w], wb[w]))),
+                "end": float(wb[-1] / ws[-1])}
+
+    def numbers(self, r, _all):
+        x = self._shares(r)
+        return {"bend_stretch_same_order_linear": x["small"], "bend_over_stretch_end": x["end"]} if x else {}
+
+    def rows(self, r, _all):
+        claim1 = "stretching and bending both dominant at small deformations, %s" % self.source
+        claim2 = "stretching dominates bending at large deformations, %s" % self.source
+        paper1 = "min(W_str, W_b) / max(W_str, W_b) >= %g in the linear window" % SAME_ORDER
+        x = self._shares(r)
+        if x is None:
+            why = r.why_not() if not r.has_curve else "no linear window"
+            return [pending(claim1, paper1, why), pending(claim2, "W_b < W_str at the end", why)]
+        lo, hi = length(r.reissner["lo"]), length(r.reissner["hi"])
+        rows = [Row(claim1, paper1, "%.2f (smallest on Delta_C = %s-%s)" % (x["small"], lo, hi), "",
+                    "agrees" if x["small"] >= SAME_ORDER else "differs")]
+        code2 = "W_b / W_str = %.2f at Delta_C = %s" % (x["end"], length(r.reached))
+        if not r.complete:
+            rows.append(Row(claim2, "W_b < W_str at the end", code2, "", "not reproduced yet",
+                            "the curve stopped at Delta_C = %s: %s" % (length(r.reached), r.reason)))
+        else:
+            rows.append(Row(claim2, "W_b < W_str at the end", code2, "", "agrees" if x["end"] < 1 else "differs"))
+        return rows
+
+
+@dataclass
+class PressurePlateau:
+    """Fig. 11(c): Pi^ like a point load at small deformations, then a plateau over the contact region
+    (as for the PLA capsules, Fig. 10(d)). Plateau: at the largest shape the pole carries at least half
+    the peak Pi^ (a ring load at the contact edge with an unloaded pole would be the buckled pattern)."""
+    source: str
+    note: str = ""
+
+    def numbers(self, r, _all):
+        return {"pole_over_peak_pi_last": r.shapes[-1]["pole_pi"] / r.shapes[-1]["peak_pi"]} if r.shapes else {}
+
+    def rows(self, r, _all):
+        claim = "Pi^ a point load at small deformation, a plateau over the contact later, %s" % self.source
+        paper = "Pi^(pole) >= 0.5 peak Pi^ at the largest shape"
+        if not r.has_curve or not r.shapes:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else "no shapes written")]
+        parts = ["Delta_C = %s: peak %.3g at sigma = %s, pole %.2f of it (contact radius %s)" % (
+            length(s["delta_c"]), s["peak_pi"], length(s["peak_r"]), s["pole_pi"] / s["peak_pi"],
+            length(r.contact_radius_at(s["delta_c"]))) for s in r.shapes]
+        last = r.shapes[-1]["pole_pi"] / r.shapes[-1]["peak_pi"]
+        v = "agrees" if last >= 0.5 else "differs"
+        return [Row(claim, paper, "; ".join(parts), "", v, self.note if v != "agrees" else "")]
 
 
 # --------------------------------------------------------------------------------------------
@@ -460,6 +574,15 @@ DEFINITY_W0_NOTE = ("W0^ = w0 / chi = 1e-4 / 0.19 = 5.26e-4, which rounds to 5.3
 MF17_PA_NOTE = ("PA^ = P_A R0 / (E h) = 101325 x 4.4e-6 / (0.36e9 x 490e-9) = 2.53e-3; P_A = 1e5 Pa would give "
                 "2.49e-3. No standard P_A gives the printed 2.4e-3 (it needs chi = 186 N/m instead of 176, "
                 "i.e. E h 5% larger); the printed kb^ = 1.4e-3 of the same pair does match.")
+MF_PI_NOTE = ("the code's contact pressure is not a plateau at the larger deformations: over the flat middle of "
+              "the contact Pi is of the order of the capsule's overpressure P_G - P_A, which a flat membrane "
+              "carries across it (at the pole 0.84 and 0.99 of it at Delta_C = 0.88 and 1.5 um), but it peaks "
+              "at the rim of the contact, 8-20 times higher, where the flat part meets the curved free shell "
+              "and the bending moment of this stiff shell (kb^ = 4.8e-4) concentrates the load. The pole is no "
+              "dimple (see the no-dimple row), so this is not the buckled ring load of Fig. 4(d). The paper "
+              "describes Fig. 11(c) in words only ('forms a plateau in the contact region', as Fig. 10(d)), so "
+              "the size of any rim peak in its figure cannot be read from the text; the case is not changed "
+              "to match.")
 TABLETENNIS_A_NOTE = ("the caption prints the magnitude; the case holds A = -1e-10 J because eqn (2) is "
                       "repulsive for A < 0, so A^ is compared by magnitude.")
 PAHPSS_GAS_NOTE = ("'same order' is read as W_gas >= 0.1 max(W_str, W_b); the code's W_gas (the work of the "
@@ -524,14 +647,20 @@ CASES = {
     "mf_fig11_mercade": CaseSpec(
         figure="Fig. 11 (solid)", title="MF capsule, Mercade-Prieto parameters (E = 1.17 GPa, h = 290 nm)",
         groups={"kb_hat": "4.8e-4", "PA_hat": "1.3e-3"},
-        claims=[NoBuckling(1.76 * UM, "Fig. 11(b): 'without buckling taking place'")],
+        claims=[NoBuckling(1.76 * UM, "Fig. 11(b): 'without buckling taking place'"),
+                NoDimple("Fig. 11(b): 'more elongated shapes along the equator without buckling'"),
+                StretchBendShares("Fig. 11(d)"),
+                PressurePlateau("Fig. 11(c)", MF_PI_NOTE)],
         snapshots=(0.44 * UM, 0.88 * UM, 1.496 * UM),
         snapshots_source="the labels of Fig. 11(b): Delta/R0 = 0.05, 0.10, 0.17"),
     "mf_fig11_eqn17": CaseSpec(
         figure="Fig. 11 (dashed)", title="MF capsule, eqn (17) parameters (E = 0.36 GPa, h = 490 nm)",
         groups={"kb_hat": "1.4e-3", "PA_hat": "2.4e-3"},
         group_notes={"PA_hat": MF17_PA_NOTE},
-        claims=[PairComparison("mf_fig11_mercade", "Fig. 11(a)")],
+        claims=[PairComparison("mf_fig11_mercade", "Fig. 11(a), section III-C"),
+                NoBuckling(1.76 * UM, "section III-C: the eqn (17) estimates 'recover the aspects of the "
+                           "deformed shell illustrated in panels Fig. 11(b-d)'"),
+                NoDimple("section III-C, as Fig. 11(b)")],
         snapshots=(0.44 * UM, 0.88 * UM, 1.496 * UM),
         snapshots_source="the labels of Fig. 11(b): Delta/R0 = 0.05, 0.10, 0.17"),
     "pla_fig10_R5": CaseSpec(
@@ -1344,7 +1473,8 @@ def film_squeeze(r):
     gap = r.mono["pole_gap_m"]
     return ["%s: the pole gap fell from %s (%.2f deltaA) to %s (%.2f deltaA), %.0f%% of the Delta_C reached: the "
             "film squeeze is comparable to the shell's deformation at these loads, and the next equilibrium "
-            "needs a film below 0.15 deltaA, where the potential is regularised and states are rejected; the "
+            "needs a film below the regularisation floor of the potential (0.03 deltaA since commit 3069626, "
+            "0.15 deltaA before), where states are rejected; the "
             "curve ends at Delta_C/D0 = %.3f (the paper's runs reach 0.2-0.25)."
             % (r.name, length(gap[0]), gap[0] / da, length(gap[-1]), gap[-1] / da,
                100 * (gap[0] - gap[-1]) / r.reached, r.reached / (2 * r.radius))]
@@ -1383,7 +1513,17 @@ def solver_observations(results):
     return out
 
 
-def expected_check(results, path, timeout_fails=False):
+def case_numbers(r, all_results):
+    """r.numbers() with the numbers of its claims that compute one (claims with a numbers method)."""
+    n = r.numbers()
+    if r.has_curve:
+        for claim in r.spec.claims:
+            if hasattr(claim, "numbers"):
+                n.update(claim.numbers(r, all_results))
+    return n
+
+
+def expected_check(results, path, timeout_fails=False, all_results=None):
     """Rows (case, quantity, pinned value, tolerance, code value, status) for expected.json.
 
     A case killed by --timeout says nothing about its numbers: "not run (timed out)", which
@@ -1397,7 +1537,7 @@ def expected_check(results, path, timeout_fails=False):
         r = by_name.get(e["case"])
         if r is None:
             continue
-        got = r.numbers().get(e["quantity"])
+        got = case_numbers(r, all_results or by_name).get(e["quantity"])
         tol = e.get("rel_tol", 0) * abs(e["value"]) + e.get("abs_tol", 0)
         if r.rc == TIMEOUT_RC:  # a time limit says nothing about the numbers
             status = "not run (timed out)"
@@ -1481,7 +1621,7 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
     for r in results:
         if not r.has_curve or not r.complete:
             pending_list.append("- %s (%s): %s" % (r.name, r.spec.figure, r.why_not()))
-    exp_rows, _ = expected_check(results, expected_path)
+    exp_rows, _ = expected_check(results, expected_path, all_results=all_results)
     exp = ["## Pinned numbers (validation/expected.json)", "",
            "| case | quantity | pinned | tolerance | code | status | source |", "|---|---|---|---|---|---|---|"]
     exp += ["| %s | %s | %.4g | %.2g | %s | %s | %s |" % (c, q, v, t, "-" if g is None else "%.4g" % g, s,
@@ -1548,7 +1688,7 @@ def main(argv):
             json.dump({"elapsed": elapsed, "jobs": args.jobs,
                        "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}, f)
     with open(os.path.join(out_root, "numbers.json"), "w") as f:
-        json.dump({r.name: r.numbers() for r in results}, f, indent=1, sort_keys=True)
+        json.dump({r.name: case_numbers(r, all_results) for r in results}, f, indent=1, sort_keys=True)
     if args.report:
         report = os.path.abspath(args.report)
     elif args.only:
@@ -1562,7 +1702,7 @@ def main(argv):
         elapsed, counts["agrees"], counts["differs"], counts["not reproduced yet"],
         os.path.relpath(report, ROOT), os.path.relpath(fig_dir, ROOT)))
     if args.check:
-        _, failures = expected_check(results, expected_path, args.timeout_fails)
+        _, failures = expected_check(results, expected_path, args.timeout_fails, all_results)
         if failures:
             print("reproduce.py --check: %d pinned numbers missed (see the report)" % failures, file=sys.stderr)
             return 1
