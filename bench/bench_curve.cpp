@@ -9,7 +9,8 @@
 //     the issue-3 benchmark: the named cases (e.g. tabletennis_fig6 mf_fig11_mercade) with
 //     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
 //     Odeint, one curve each; wall and CPU time, where the curve ended and why.
-// Every solver is built by app::make_solver, the same function `afmshell curve` uses, and
+// Every solver is built by app::make_solver, the same function `afmshell curve` uses (path
+// settings as there too: points, max_force, [run] continuation), and
 // only the path following (trace_curve) is timed: `afmshell curve` also solves the snapshot
 // shapes and writes the files, which this leaves out.
 #include <sys/resource.h>
@@ -63,6 +64,8 @@ Timing time_curve(model::Case c, int points, int repeats) {
     ps.max_deformation = c.run.max_deformation / m.scales.length;
     if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
     ps.points = c.run.points;
+    ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
+                                                                               : path::Continuation::Natural;
     path::ForceCurve curve = path::trace_curve(*solver, m, ps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - c0;
