@@ -190,6 +190,23 @@ bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& al
       why = "the arclength step moved z_cs by more than " + std::to_string(max_dz) + " R0";
       continue;
     }
+    // Branch guard: Keller's hyperplane can cut the path again on another branch (a fold
+    // narrower than the step is then jumped over, and the limit point is missed). On the
+    // followed branch the corrector stays close to the predicted point and the new secant
+    // keeps the old one's direction; a step that breaks either is halved. (After four halvings
+    // only the corrector counts: a jump keeps its size as the step shrinks, while a secant that
+    // cut a bend keeps its angle.)
+    const Eigen::VectorXd step = out.u - b.u;
+    const double pred = alpha * c.direction.norm(), corr = (out.u - c.origin).norm();
+    const double cosang = step.dot(c.direction) / std::max(1e-300, step.norm() * c.direction.norm());
+    if (corr > 0.5 * pred || (cosang < 0.9 && half < 4)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the arclength step left the branch (corrector %.3g of the step, secant turned "
+                    "by %.1f deg)", corr / std::max(1e-300, pred), std::acos(std::clamp(cosang, -1.0, 1.0)) * 180.0 / M_PI);
+      why = buf;
+      if (s_.log) s_.log(std::string("  rejected: ") + buf);
+      continue;
+    }
     return true;
   }
   return false;
@@ -410,6 +427,28 @@ bool Tracer::run_arclength_branch() {
   // doubling or halving), and a fold shows as Delta_C reversing (record_contact).
   const double target = s_.max_deformation / std::max(1, s_.points - 1);
   std::string why;
+  // Limit points (folds in z_cs, where the Jacobian under z_cs control is singular): every
+  // extremum of Delta_C along the path, the maxima (record_contact lists them at the extreme
+  // point) and the minima, each refined to the vertex of the parabola Delta_C(s) through the
+  // extreme point and its neighbours, s the arclength in u.
+  auto refine_limit_point = [this]() {
+    const auto& P = curve_.points;
+    const size_t n = P.size();
+    if (n < 3) return;
+    const double d0 = P[n - 3].delta_c, d1 = P[n - 2].delta_c, d2 = P[n - 1].delta_c;
+    const bool is_max = d2 < d1 - 1e-12 && d1 >= d0, is_min = d2 > d1 + 1e-12 && d1 <= d0;
+    if (!is_max && !is_min) return;
+    const double s1 = (P[n - 2].u - P[n - 3].u).norm(), s2 = s1 + (P[n - 1].u - P[n - 2].u).norm();
+    double v = d1;
+    if (s1 > 0.0 && s2 > s1) {
+      const double m1 = (d1 - d0) / s1, m2 = (d2 - d1) / (s2 - s1), qa = (m2 - m1) / s2, qb = m1 - qa * s1;
+      if (qa != 0.0 && -qb / (2.0 * qa) >= 0.0 && -qb / (2.0 * qa) <= s2) v = d0 - qb * qb / (4.0 * qa);
+    }
+    if (is_max && !curve_.limit_points.empty() && curve_.limit_points.back() == d1) curve_.limit_points.back() = v;
+    else if (is_min) curve_.limit_points.push_back(v);
+    if (s_.log) s_.log("limit point (" + std::string(is_max ? "largest" : "smallest") + " Delta_C^ on a fold) at " +
+                       std::to_string(v) + ", F^ " + std::to_string(P[n - 2].obs.force));
+  };
   {
     const CurvePoint& z = curve_.points.back();
     CurvePoint p;
@@ -440,11 +479,15 @@ bool Tracer::run_arclength_branch() {
     const CurvePoint& a = curve_.points[curve_.points.size() - 2];
     const CurvePoint& b = curve_.points.back();
     CurvePoint p;
+    const double alpha_tried = alpha;
     if (!arclength_step(a, b, alpha, 4.0 * target, p, why)) {
       curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
       return false;
     }
     const double achieved = std::abs((curve_.z_cs_zero - p.obs.z_cs) - b.delta_c);
+    const Eigen::VectorXd d_old = b.u - a.u, d_new = p.u - b.u;
+    const double turn = d_new.dot(d_old) / std::max(1e-300, d_new.norm() * d_old.norm()); // cos of the turn
+    const bool halved = alpha < alpha_tried;
     if (curve_.z_cs_zero - p.obs.z_cs >= s_.max_deformation) {
       CurvePoint endp;
       const Control c{ControlKind::CantileverPosition, curve_.z_cs_zero - s_.max_deformation};
@@ -455,14 +498,18 @@ bool Tracer::run_arclength_branch() {
       return true;
     }
     record_contact(std::move(p));
+    refine_limit_point();
     if (s_.max_force && curve_.points.back().obs.force >= *s_.max_force) {
       curve_.complete = true;
       curve_.reason = "reached max_force";
       return true;
     }
-    // the next secant is this step: scale it toward a Delta_C change of `target`
+    // The next secant is this step: scale it toward a Delta_C change of `target`, but where
+    // the path turns (near a fold, where Delta_C hardly changes while the shape does) or the
+    // step had to be halved, do not lengthen it.
     const double scale = achieved > 0.0 ? target / achieved : 2.0;
-    alpha = std::clamp(scale, 0.5, 2.0);
+    const double grow = halved || turn < 0.98 ? (turn < 0.95 ? 0.7 : 1.0) : 2.0;
+    alpha = std::clamp(scale, 0.5, grow);
   }
   curve_.reason = "step limit reached before max_deformation";
   return false;
