@@ -6,8 +6,10 @@ target_link_libraries(reissner_table PRIVATE afm_core)
 # seconds; it fails when a pinned number of validation/expected.json moves beyond its tolerance
 # (or a case takes more than 120 s). Debian's python3 on purpose (python3-matplotlib,
 # python3-numpy); a pyenv python3 on PATH may lack them. Outputs go to the build tree.
-# Not listed, because they take 4-15 minutes each while their approach fails: pla_fig10_R5,
-# pla_fig10_R2, definity_manufacturer (docs/reproduction.md); add them here once they are fast.
+# Not listed: pla_fig10_R5, pla_fig10_R2, definity_manufacturer, whose approach fails (since
+# commit 3069626 in 10-31 s, with the reason; 4-15 minutes before): they give nothing to pin but
+# their dimensionless groups (docs/reproduction.md); add them once they reach contact. The MF
+# capsules (Fig. 11) complete since 3069626, in 2-5 s.
 set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
 set(AFM_REPRODUCE_FAST_CASES
     pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
