@@ -40,6 +40,7 @@ Traced trace(const model::Case& c, const model::Model& m) {
   ps.max_deformation = c.run.max_deformation / m.scales.length;
   if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
   ps.points = c.run.points;
+  ps.solver_for = homotopy_solvers(c);
   t.curve = path::trace_curve(*t.solver, m, ps);
   const double end = t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * m.scales.length;
   std::printf("  %-8s (%d unknowns): %s, %zu points up to Delta_C = %.1f nm%s%s\n", t.name.c_str(),

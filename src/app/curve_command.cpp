@@ -75,6 +75,7 @@ int run_curve(CurveOptions o) {
   ps.points = c.run.points;
   ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                              : path::Continuation::Natural;
+  ps.solver_for = homotopy_solvers(c);
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   if (tty)
     ps.progress = [&](double frac, const path::Observables& ob) {

@@ -7,7 +7,7 @@
 namespace afm::app {
 
 std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, const model::Case& c,
-                                                     nlohmann::json& settings) {
+                                                     nlohmann::json& settings, bool pole_to_pole) {
   if (c.run.solver == model::SolverKind::Fem) {
     // The B-spline FEM: [run] segments (or --segments / --elements) is its element count,
     // 0 = the default 400; the grading follows kb^, deltaA^ and the curve's reach.
@@ -25,11 +25,19 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
   s.segments = c.run.segments;
   s.integrator = c.run.integrator;
   s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
+  s.force_pole_to_pole = pole_to_pole;
   auto solver = std::make_unique<shooting::ShootingSolver>(m, s);
   settings = {{"integrator", s.integrator}, {"rtol", s.rtol}, {"pole_start_s0", s.eps},
               {"segments", solver->nodes().size() - 1}, {"unknowns", solver->n_unknowns()},
               {"newton_fnormtol", s.newton.fnormtol}};
   return solver;
+}
+
+path::SolverFactory homotopy_solvers(const model::Case& c) {
+  return [c](const model::Model& m) {
+    nlohmann::json ignored;
+    return make_solver(m, c, ignored, true);
+  };
 }
 
 } // namespace afm::app

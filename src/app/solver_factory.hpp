@@ -6,12 +6,18 @@
 #include "model/case.hpp"
 #include "model/model.hpp"
 #include "path/equilibrium_solver.hpp"
+#include "path/wall_homotopy.hpp"
 
 namespace afm::app {
 
 /// The solver for c.run.solver; `settings` receives its numerical settings (for metadata.json),
-/// including "unknowns".
+/// including "unknowns". `pole_to_pole` makes the shooting solver skip the half-shell form even
+/// for symmetric walls (the FEM is always pole to pole).
 std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, const model::Case& c,
-                                                     nlohmann::json& settings);
+                                                     nlohmann::json& settings, bool pole_to_pole = false);
+
+/// Solvers for the wall homotopy's blended models (path/wall_homotopy.hpp), with the case's
+/// settings and the unknowns' layout of the case's own solver.
+path::SolverFactory homotopy_solvers(const model::Case& c);
 
 } // namespace afm::app

@@ -48,6 +48,7 @@ class FemSolver final : public path::EquilibriumSolver {
   path::Observables observe(const Eigen::VectorXd& u) override;
   path::Profile profile(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
+  void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(index_zcs()) += dz; }
 
   int n_unknowns() const { return n_free_ + 2; }
   int elements() const { return basis_.elements(); }

@@ -24,6 +24,10 @@ class Tracer {
   bool approach_adhesive(std::vector<CurvePoint>& approach);
   bool approach_repulsive(std::vector<CurvePoint>& approach);
   bool approach_asymmetric(std::vector<CurvePoint>& approach);
+  bool approach_by_wall_homotopy();
+  /// From a state near F = 0 on the contact family: a bracket in the north-pole height and the
+  /// zero-force root, recorded as the first contact point.
+  bool settle_zero_force(const CurvePoint& start);
   void record_contact(CurvePoint p);
   /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
   /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
@@ -221,6 +225,7 @@ static std::vector<const CurvePoint*> last_two(const std::vector<CurvePoint>& v)
 }
 
 bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
+  if (needs_wall_homotopy(m_) && s_.solver_for) return approach_by_wall_homotopy();
   const double dA = m_.cantilever.potential.dA;
   std::string why;
   // 1. Pole-gap control from 3 deltaA down to deltaA.
@@ -303,6 +308,93 @@ bool Tracer::approach_asymmetric(std::vector<CurvePoint>& approach) {
     alpha = std::min(1.5, dz > 0.0 ? 0.8 * max_dz / dz : 1.5);
   }
   curve_.reason = "no zero-force point found on the approach";
+  return false;
+}
+
+bool Tracer::approach_by_wall_homotopy() {
+  // 1. The symmetric arrangement (t = 0), solved pole to pole like the case, up to its
+  //    zero-force point by the regular symmetric approach.
+  std::string why;
+  const model::Model m0 = blend_cantilever(m_, 0.0);
+  std::unique_ptr<EquilibriumSolver> s0 = s_.solver_for(m0);
+  PathSettings ps0 = s_;
+  ps0.solver_for = nullptr;
+  ps0.progress = nullptr;
+  Tracer t0(*s0, m0, ps0);
+  std::vector<CurvePoint> approach0;
+  if (!t0.approach_adhesive(approach0) || t0.curve_.points.empty()) {
+    curve_.reason = "wall homotopy: the symmetric arrangement did not reach contact: " + t0.curve_.reason;
+    return false;
+  }
+  curve_.solves += t0.curve_.solves;
+  curve_.failed_solves += t0.curve_.failed_solves;
+  CurvePoint state = t0.curve_.points.front();
+  const double z_pole = s0->control_value(ControlKind::PoleHeight, state.u);
+  // 2. Blend the cantilever into the case's at that north-pole height; each model's z_cs
+  //    counts from its own tip's reference point (apex_offset).
+  double t = 0.0, dt = 0.05, offset = m0.cantilever.apex_offset();
+  while (t < 1.0) {
+    const double tn = std::min(1.0, t + dt);
+    const model::Model mt = blend_cantilever(m_, tn);
+    std::unique_ptr<EquilibriumSolver> st = tn < 1.0 ? s_.solver_for(mt) : nullptr;
+    EquilibriumSolver& solver = st ? *st : solver_;
+    Eigen::VectorXd u = state.u;
+    solver.shift_cantilever(u, mt.cantilever.apex_offset() - offset);
+    ++curve_.solves;
+    const SolveSummary sum = solver.solve({ControlKind::PoleHeight, z_pole}, u);
+    if (s_.log) s_.log("wall homotopy t = " + std::to_string(tn) + ": " + (sum.ok ? "ok" : sum.message));
+    if (!sum.ok) {
+      ++curve_.failed_solves;
+      dt *= 0.5;
+      if (dt < 1e-4) {
+        curve_.reason = "wall homotopy stalled at t = " + std::to_string(t) + " (blending the cantilever from the "
+                        "substrate's wall into the case's): " + sum.message;
+        return false;
+      }
+      continue;
+    }
+    state.u = u;
+    offset = mt.cantilever.apex_offset();
+    t = tn;
+    dt = std::min(2.0 * dt, 0.25);
+  }
+  try {
+    state.obs = solver_.observe(state.u);
+  } catch (const std::exception& e) {
+    curve_.reason = std::string("wall homotopy: ") + e.what();
+    return false;
+  }
+  return settle_zero_force(state);
+}
+
+bool Tracer::settle_zero_force(const CurvePoint& start) {
+  // Steps of the north-pole height toward F = 0 until the force changes sign, then the root.
+  std::string why;
+  const double dA = std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
+  CurvePoint a = start;
+  const double dir = a.obs.force > 0.0 ? +1.0 : -1.0; // F > 0: raise the pole to unload
+  double h = 0.02 * dA;
+  for (int guard = 0; guard < 200; ++guard) {
+    CurvePoint b;
+    const double c = solver_.control_value(ControlKind::PoleHeight, a.u) + dir * h;
+    if (!solve_at({ControlKind::PoleHeight, c}, {&a}, b, why)) {
+      h *= 0.5;
+      if (h < 1e-6 * dA) break;
+      continue;
+    }
+    if ((a.obs.force < 0.0) != (b.obs.force < 0.0)) {
+      CurvePoint root;
+      const bool found = a.obs.force < 0.0 ? find_zero_force(ControlKind::PoleHeight, a, b, root)
+                                           : find_zero_force(ControlKind::PoleHeight, b, a, root);
+      if (!found) break;
+      curve_.z_cs_zero = root.obs.z_cs;
+      record_contact(std::move(root));
+      return true;
+    }
+    a = std::move(b);
+    h = std::min(1.5 * h, 0.2 * dA);
+  }
+  curve_.reason = "no zero-force point near the end of the wall homotopy: " + why;
   return false;
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 #include "model/model.hpp"
 #include "path/equilibrium_solver.hpp"
+#include "path/wall_homotopy.hpp"
 
 namespace afm::path {
 
@@ -35,6 +36,9 @@ struct PathSettings {
   int approach_steps = 8;
   int max_halvings = 8;
   std::function<void(double fraction, const Observables&)> progress;
+  /// Solvers for the blended models of the wall homotopy (walls that differ); without it such
+  /// arrangements are approached by arclength from equal films, which rarely reaches contact.
+  SolverFactory solver_for;
   /// One line per solve (phase, control, outcome), for `afmshell curve --verbose`.
   std::function<void(const std::string&)> log;
 };

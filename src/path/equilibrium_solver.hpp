@@ -70,6 +70,9 @@ class EquilibriumSolver {
   virtual Profile profile(const Eigen::VectorXd& u) = 0;
   /// Value of the given control quantity at the solution u.
   virtual double control_value(ControlKind kind, const Eigen::VectorXd& u) const = 0;
+  /// Moves the cantilever position unknown z_cs of u by dz (nothing else), so that a state can
+  /// start a solve on a model whose tip places z_cs differently (path/wall_homotopy.hpp).
+  virtual void shift_cantilever(Eigen::VectorXd& u, double dz) const = 0;
 };
 
 } // namespace afm::path

@@ -43,6 +43,7 @@ class ShootingSolver final : public path::EquilibriumSolver {
   path::Observables observe(const Eigen::VectorXd& u) override;
   path::Profile profile(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
+  void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(G_ZCS) += dz; }
 
   const std::vector<double>& nodes() const { return nodes_; }
   bool pole_to_pole() const { return full_; }
