@@ -24,6 +24,11 @@ inline std::unique_ptr<Traced> trace(const model::Case& c, int points, shooting:
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / c.shell.radius;
   ps.points = points;
+  ps.solver_for = [s](const model::Model& mt) -> std::unique_ptr<path::EquilibriumSolver> {
+    shooting::ShootingSettings st = s; // the wall homotopy's blended models, pole to pole
+    st.force_pole_to_pole = true;
+    return std::make_unique<shooting::ShootingSolver>(mt, st);
+  };
   t->curve = path::trace_curve(*t->solver, t->model, ps);
   return t;
 }
