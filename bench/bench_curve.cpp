@@ -10,7 +10,7 @@
 //     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
 //     Odeint, one curve each; wall and CPU time, where the curve ended and why.
 // Every solver is built by app::make_solver, the same function `afmshell curve` uses (path
-// settings as there too: points, max_force, [run] continuation), and
+// settings as there too: points, max_force, [run] continuation, the wall homotopy's solvers), and
 // only the path following (trace_curve) is timed: `afmshell curve` also solves the snapshot
 // shapes and writes the files, which this leaves out.
 #include <sys/resource.h>
@@ -66,6 +66,7 @@ Timing time_curve(model::Case c, int points, int repeats) {
     ps.points = c.run.points;
     ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                                : path::Continuation::Natural;
+    ps.solver_for = app::homotopy_solvers(c);  // walls that differ: the wall homotopy, as in afmshell curve
     path::ForceCurve curve = path::trace_curve(*solver, m, ps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - c0;
