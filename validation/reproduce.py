@@ -549,6 +549,48 @@ class PressurePlateau:
         return [Row(claim, paper, "; ".join(parts), "", v, self.note if v != "agrees" else "")]
 
 
+@dataclass
+class CubicForceRatio:
+    """Fig. 10: the cubic rule (16b) applied to the curve recovers E (section III-C): F at the end of the
+    curve against eqn (16b) with the case's chi, within the asymptotic tolerance."""
+    source: str
+
+    def numbers(self, r, _all):
+        return {"cubic_force_ratio_end": float(r.mono["force_N"][-1] / r.cubic_force(r.reached))} \
+            if r.has_curve and r.reached > 0 else {}
+
+    def rows(self, r, _all):
+        claim = "F against the cubic rule (16b) at the end of the curve, %s" % self.source
+        if not r.has_curve:
+            return [pending(claim, "F / F_(16b) = 1", r.why_not())]
+        ratio = self.numbers(r, _all)["cubic_force_ratio_end"]
+        code = "F / F_(16b) = %.3f at Delta_C = %s (Delta_C/D0 = %.2f; %s)" % (
+            ratio, length(r.reached), r.reached / (2 * r.radius), force(float(r.mono["force_N"][-1])))
+        if not r.complete:
+            return [Row(claim, "F / F_(16b) = 1", code, "", "not reproduced yet",
+                        "the curve stopped at Delta_C = %s: %s" % (length(r.reached), r.reason))]
+        return [Row(claim, "F / F_(16b) = 1", code, rel(ratio, 1.0), verdict_rel(ratio, 1.0, TOL_ASYMPTOTIC))]
+
+
+@dataclass
+class BendingNegligible:
+    """Fig. 10(e): most of the energy is stretching, bending negligible (W_b / W_str < SAME_ORDER at the end)."""
+    source: str
+
+    def numbers(self, r, _all):
+        ws, wb = r.energy("W_stretch_J"), r.energy("W_bend_J")
+        return {"bend_over_stretch_end": float(wb[-1] / ws[-1])} if r.has_curve and ws[-1] > 0 else {}
+
+    def rows(self, r, _all):
+        claim = "stretching carries most of the energy, bending negligible, %s" % self.source
+        paper = "W_b / W_str < %g at the end" % SAME_ORDER
+        n = self.numbers(r, _all) if r.has_curve else {}
+        if not n:
+            return [pending(claim, paper, r.why_not())]
+        code = "W_b / W_str = %.3g at Delta_C = %s" % (n["bend_over_stretch_end"], length(r.reached))
+        return [Row(claim, paper, code, "", "agrees" if n["bend_over_stretch_end"] < SAME_ORDER else "differs")]
+
+
 # --------------------------------------------------------------------------------------------
 # The table of paper cases.
 # --------------------------------------------------------------------------------------------
@@ -667,11 +709,16 @@ CASES = {
         figure="Fig. 10 (solid)", title="PLA capsule R0 = 5 um (Lulevich et al.), spherical tip",
         groups={"kb_hat": "2.78e-6", "PA_hat": "20", "W0_hat": "4e-4", "gamma_hat": "0"},
         claims=[CubicExponent("Fig. 10(a): 'a pronounced cubic curved upwards response'"),
-                NoBuckling(2 * UM, "Fig. 10(b, c): 'cannot be characterized as buckling'")]),
+                CubicForceRatio("section III-C: E ~ 1 MPa is recovered 'via application of the cubic rule "
+                                "described by eqn (16b) on the afm curve'"),
+                NoBuckling(2 * UM, "Fig. 10(b, c): 'cannot be characterized as buckling'"),
+                BendingNegligible("Fig. 10(e): 'most of the energy is due to stretching of the shell while "
+                                  "bending is negligible'")]),
     "pla_fig10_R2": CaseSpec(
         figure="Fig. 10 (dashed)", title="PLA capsule R0 = 2 um (Lulevich et al.), spherical tip",
         groups={"kb_hat": "1.1e-5", "PA_hat": "10", "W0_hat": "5e-4", "gamma_hat": "0"},
-        claims=[CubicExponent("Fig. 10(a)")]),
+        claims=[CubicExponent("Fig. 10(a)"),
+                CubicForceRatio("section III-C: the cubic part 'provides the dominant contribution to the force'")]),
     "tabletennis_fig6": CaseSpec(
         figure="Fig. 6", title="Table-tennis ball in air (Shorter et al.), Hamaker potential",
         groups={"kb_hat": "4e-5", "PA_hat": "0", "A_hat": "2.2e-10", "gamma_hat": "0"},
