@@ -105,7 +105,11 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
     return false;
   }
   log_solve(c, sum, &out.obs);
-  if (!acceptable(out.obs, why)) { ++curve_.failed_solves; return false; }
+  if (!acceptable(out.obs, why)) {
+    ++curve_.failed_solves;
+    if (s_.log) s_.log("  rejected: " + why);
+    return false;
+  }
   out.u = u;
   out.control = c.kind;
   return true;
@@ -228,11 +232,15 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
   if (needs_wall_homotopy(m_) && s_.solver_for) return approach_by_wall_homotopy();
   const double dA = m_.cantilever.potential.dA;
   std::string why;
-  // 1. Pole-gap control from 3 deltaA down to deltaA.
+  // 1. Pole-gap control from 3 deltaA down to deltaA. A soft shell under a strong film
+  //    (Definity with the manufacturer's shell, W0^/kb^ ~ 1000) has a fold in the pole gap
+  //    before deltaA, where the pole region snaps into the film: the pole height (step 2)
+  //    passes it, so a failed step hands over to step 2 once two approach points exist.
   for (int k = 0; k <= s_.approach_steps; ++k) {
     const double gap = dA * std::pow(3.0, 1.0 - static_cast<double>(k) / s_.approach_steps);
     CurvePoint p;
     if (!solve_at({ControlKind::PoleGap, gap}, last_two(approach), p, why)) {
+      if (approach.size() >= 2 && m_.symmetric()) break;
       curve_.reason = "approach failed at pole gap " + std::to_string(gap / dA) + " deltaA: " + why;
       return false;
     }
