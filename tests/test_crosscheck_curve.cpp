@@ -5,9 +5,9 @@
 //  - biSphere, Table 1b: buckles at ~63 nm; 12 points to 120 nm (the case runs to 200 nm; the
 //    truncation keeps the test fast and still covers 55 nm of the post-buckling branch), with
 //    the Odeint integrator (the CVODES curve is the same to ~1e-6, ConsistencyCurve tests).
-//  - MF capsule, Fig. 11 (both parameter sets): liquid-filled, no buckling; up to 70 nm only:
-//    both solvers' curves stall at ~76-79 nm (a known path-following limit worked on
-//    separately, not a disagreement), so the cross-check covers only where they run.
+//  - MF capsule, Fig. 11 (both parameter sets): liquid-filled, no buckling; the whole curve to
+//    Delta_C/D0 = 0.2 (1760 nm) with 10 points (until the potential's floor moved from 0.15 to
+//    0.03 deltaA both solvers stopped at ~77 nm, and this test stopped at 70 nm).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -107,19 +107,18 @@ TEST(CrosscheckCurve, ShootingAndFemAgreeOnBiSphereTable1b) {
   fs::remove_all(dir);
 }
 
-TEST(CrosscheckCurve, ShootingAndFemAgreeOnMFCapsulesUpTo70nm) {
-  for (const char* stem : {"mf_fig11_mercade", "mf_fig11_eqn17"}) {
-    SCOPED_TRACE(stem);
-    const auto dir = scratch(stem);
-    const auto toml = case_with(dir, stem,
-                                {{"max_deformation", "max_deformation = \"70 nm\""},
-                                 {"points", "points = 10\nintegrator = \"odeint\""}});
-    const auto j = crosscheck(toml, dir);
-    expect_agreement(j);
-    // neither buckles (a thick liquid-filled capsule); both must say so
-    EXPECT_TRUE(j["buckling"]["a_delta_c_m"].is_null());
-    EXPECT_TRUE(j["buckling"]["b_delta_c_m"].is_null());
-    std::printf("%s to 70 nm: shooting vs FEM max |dF| / F_max = %.2e\n", stem, j["max_dF_rel"].get<double>());
-    fs::remove_all(dir);
-  }
+/// MF capsule of Fig. 11 over the case's whole range (Delta_C/D0 = 0.2, 1760 nm), 10 points.
+void mf_whole_curve(const char* stem) {
+  const auto dir = scratch(stem);
+  const auto toml = case_with(dir, stem, {{"points", "points = 10\nintegrator = \"odeint\""}});
+  const auto j = crosscheck(toml, dir);
+  expect_agreement(j);
+  // neither buckles (a thick liquid-filled capsule); both must say so
+  EXPECT_TRUE(j["buckling"]["a_delta_c_m"].is_null());
+  EXPECT_TRUE(j["buckling"]["b_delta_c_m"].is_null());
+  std::printf("%s to Delta_C/D0 = 0.2: shooting vs FEM max |dF| / F_max = %.2e\n", stem, j["max_dF_rel"].get<double>());
+  fs::remove_all(dir);
 }
+
+TEST(CrosscheckCurve, ShootingAndFemAgreeOnTheMercadeCapsule) { mf_whole_curve("mf_fig11_mercade"); }
+TEST(CrosscheckCurve, ShootingAndFemAgreeOnTheEqn17Capsule) { mf_whole_curve("mf_fig11_eqn17"); }
