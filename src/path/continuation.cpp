@@ -256,7 +256,14 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
     CurvePoint p;
     if (!solve_at({kind, c}, last_two(approach), p, why)) {
       h *= 0.5;
-      if (h < 1e-6 * dA) { curve_.reason = "approach stalled before contact: " + why; return false; }
+      if (h < 1e-4 * dA) {
+        // a fold in the pole height itself (the pole lifting inside the adhesion patch):
+        // arclength steps go round it
+        if (s_.log) s_.log("pole-height steps stalled (" + why + "): arclength from here");
+        if (approach.size() >= 2) return approach_asymmetric(approach);
+        curve_.reason = "approach stalled before contact: " + why;
+        return false;
+      }
       continue;
     }
     if (last.obs.force < 0.0 && p.obs.force >= 0.0) {
