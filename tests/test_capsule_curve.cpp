@@ -9,6 +9,8 @@
 //    linearly (local exponent ~2 at the end, not yet 3: eqn 16b is the large-deformation limit);
 //  - the slight top/bottom asymmetry a spherical tip gives: the tip's contact is narrower than
 //    the substrate's and the widest circle of the shell sits above mid-height;
+//  - a paraboloidal tip of the same apex radius (cases/pla_fig10_R2_paraboloid.toml) gives the
+//    same curve to the small difference of the two shapes;
 //  - the blended models at the homotopy's ends: t = 0 is the symmetric arrangement, t = 1 the case.
 #include <gtest/gtest.h>
 
@@ -30,9 +32,9 @@ struct CapsuleCurve {
   path::ForceCurve curve;
 };
 
-std::unique_ptr<CapsuleCurve> trace_capsule(int points) {
+std::unique_ptr<CapsuleCurve> trace_capsule(int points, const std::string& stem = "pla_fig10_R2") {
   auto t = std::make_unique<CapsuleCurve>();
-  t->c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/pla_fig10_R2.toml");
+  t->c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
   t->m = model::make_model(t->c);
   shooting::ShootingSettings s;
   s.integrator = "odeint";
@@ -106,6 +108,20 @@ TEST(CapsuleCurve, SphericalTipGivesASlightTopBottomAsymmetry) {
   EXPECT_LT(rel, 0.6);
   EXPECT_LT(a_tip, a_sub);
   EXPECT_GT(a_tip, 0.8 * a_sub); // slight
+}
+
+// A general tip through the same path: the paraboloid with the sphere's apex radius lies below
+// it by sigma^4 / (8 Rc^3) ~ 5e-5 R0 at the contact's edge, a few per cent of the film; measured:
+// the end forces differ by 6.7e-5 relative.
+TEST(CapsuleCurve, ParaboloidTipGivesTheSphereCurve) {
+  const auto& sphere = capsule();
+  const auto para = trace_capsule(12, "pla_fig10_R2_paraboloid");
+  ASSERT_TRUE(sphere.curve.complete) << sphere.curve.reason;
+  ASSERT_TRUE(para->curve.complete) << para->curve.reason;
+  const double fs = sphere.curve.points.back().obs.force, fp = para->curve.points.back().obs.force;
+  std::printf("end force: sphere %.8g, paraboloid %.8g (relative %.3g)\n", fs, fp, fp / fs - 1.0);
+  EXPECT_NEAR(fp / fs, 1.0, 1e-3);
+  EXPECT_NE(fp, fs); // two shapes, two computations
 }
 
 TEST(WallHomotopy, BlendEndsAreTheSymmetricWallsAndTheCase) {
