@@ -189,6 +189,7 @@ class NoBuckling:
 class Buckles:
     """The paper says simulations with these parameters buckle (no number printed)."""
     source: str
+    note: str = ""
 
     def rows(self, r, _all):
         claim = "buckles within Delta_C <= %s, %s" % (length(r.max_deformation or 0), self.source)
@@ -202,7 +203,10 @@ class Buckles:
         if not r.complete:
             return [pending(claim, "buckling", "no buckling up to %s, where the curve stopped: %s"
                             % (length(r.reached), r.reason))]
-        return [Row(claim, "buckling", "no buckling up to %s" % length(r.reached), "", "differs")]
+        k0 = r.mono["pole_curvature_per_m"][0]
+        code = "no buckling up to %s (metadata.json: buckling = null); pole curvature at F = 0: %.3g /m" % (
+            length(r.reached), k0)
+        return [Row(claim, "buckling", code, "", "differs", self.note)]
 
 
 @dataclass
@@ -616,6 +620,14 @@ DEFINITY_W0_NOTE = ("W0^ = w0 / chi = 1e-4 / 0.19 = 5.26e-4, which rounds to 5.3
 MF17_PA_NOTE = ("PA^ = P_A R0 / (E h) = 101325 x 4.4e-6 / (0.36e9 x 490e-9) = 2.53e-3; P_A = 1e5 Pa would give "
                 "2.49e-3. No standard P_A gives the printed 2.4e-3 (it needs chi = 186 N/m instead of 176, "
                 "i.e. E h 5% larger); the printed kb^ = 1.4e-3 of the same pair does match.")
+MANUFACTURER_NOTE = ("the curve starts from a zero-force state that adhesion has already flattened and "
+                     "inverted at the pole (negative pole curvature at F = 0, flat adhesive contact of 0.42 R0): "
+                     "with W0^ = 6.7e-4 against kb^ = 6.3e-7 adhesion dominates bending, so there is no linear "
+                     "Reissner branch whose end afmshell's criterion marks as buckling, and no ring contact "
+                     "follows. The paper's 'onset of shell buckling' may be this adhesion-driven inversion, "
+                     "which the criterion does not count; the approach that reaches this state (since commit "
+                     "719e20a) took 1899 solves, 645 of them failed, so whether it is the paper's branch is not "
+                     "established. The case is not changed.")
 MF_PI_NOTE = ("the code's contact pressure is not a plateau at the larger deformations: over the flat middle of "
               "the contact Pi is of the order of the capsule's overpressure P_G - P_A, which a flat membrane "
               "carries across it (at the pole 0.84 and 0.99 of it at Delta_C = 0.88 and 1.5 um), but it peaks "
@@ -680,7 +692,7 @@ CASES = {
                 ShellParameterRange("area_dilatation_modulus_N_per_m", "chi = E h for E = 10-50 MPa",
                                     0.05, 0.25, "N/m", "section III-B"),
                 Buckles("section III-B: 'simulations with the parameter values ... indicate the onset of "
-                        "shell buckling'")]),
+                        "shell buckling'", MANUFACTURER_NOTE)]),
     "lipid_abousaleh_fig9": CaseSpec(
         figure="Fig. 9", title="Phospholipid microbubble (Abou-Saleh et al.)",
         groups={"kb_hat": "7.5e-2", "PA_hat": "2.3", "W0_hat": "1.3e-2", "gamma_hat": "0"},
