@@ -6,14 +6,14 @@ target_link_libraries(reissner_table PRIVATE afm_core)
 # seconds; it fails when a pinned number of validation/expected.json moves beyond its tolerance
 # (or a case takes more than 120 s). Debian's python3 on purpose (python3-matplotlib,
 # python3-numpy); a pyenv python3 on PATH may lack them. Outputs go to the build tree.
-# Not listed: pla_fig10_R5 and pla_fig10_R2 (complete since the wall homotopy, ed18aae, but take
-# 288 s and 27 s under load; the full reproduce.py run checks their numbers) and
-# definity_manufacturer (its approach fails in 9 s, nothing to pin but its groups);
-# docs/reproduction.md. The MF capsules (Fig. 11) complete since 3069626, in 2-5 s.
+# Not listed: pla_fig10_R5 (complete since the wall homotopy, ed18aae, but in 107-288 s) and
+# definity_manufacturer (complete since 719e20a, but in 866 s); the full reproduce.py run checks
+# them (docs/reproduction.md). The MF capsules (Fig. 11) complete since 3069626, in 1-5 s;
+# pla_fig10_R2 since ed18aae, in 7-27 s.
 set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
 set(AFM_REPRODUCE_FAST_CASES
     pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
-    mf_fig11_mercade mf_fig11_eqn17 tabletennis_fig6
+    mf_fig11_mercade mf_fig11_eqn17 pla_fig10_R2 tabletennis_fig6
     teaching_reissner teaching_pogorelov teaching_cubic)
 if(AFM_BUILD_TESTS)
   if(EXISTS ${AFM_VALIDATION_PYTHON})
