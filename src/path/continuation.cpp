@@ -29,6 +29,17 @@ class Tracer {
   /// zero-force root, recorded as the first contact point.
   bool settle_zero_force(const CurvePoint& start);
   void record_contact(CurvePoint p);
+  /// The zero-force root between two points whose forces differ in sign (either order), under
+  /// the given control, recorded as the first contact point; it defines Delta_C = 0.
+  bool record_zero_force(ControlKind kind, const CurvePoint& a, const CurvePoint& b);
+  /// The contact branch's ends shared by both continuations. p beyond max_deformation: the
+  /// last point solved exactly there (from p or `last`) is recorded and the curve complete;
+  /// otherwise false and p is left to the caller.
+  bool finish_at_max_deformation(CurvePoint& p, const CurvePoint& last);
+  /// The last recorded point's F past max_force: the curve is complete.
+  bool reached_max_force();
+  /// Stall exit: 50 accepted points that moved Delta_C by less than one target step in all.
+  bool stalled(size_t& mark, double& mark_dc, double target, const char* steps);
   /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
   /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
   /// a floor) and the step rejected when it moves z_cs by more than max_dz.
@@ -186,6 +197,49 @@ void Tracer::record_contact(CurvePoint p) {
   if (s_.progress) s_.progress(curve_.points.back().delta_c / s_.max_deformation, curve_.points.back().obs);
 }
 
+bool Tracer::record_zero_force(ControlKind kind, const CurvePoint& a, const CurvePoint& b) {
+  CurvePoint root;
+  const bool found = a.obs.force < 0.0 ? find_zero_force(kind, a, b, root) : find_zero_force(kind, b, a, root);
+  if (!found) {
+    curve_.reason = "the zero-force point could not be located";
+    return false;
+  }
+  curve_.z_cs_zero = root.obs.z_cs;
+  record_contact(std::move(root));
+  return true;
+}
+
+bool Tracer::finish_at_max_deformation(CurvePoint& p, const CurvePoint& last) {
+  if (curve_.z_cs_zero - p.obs.z_cs < s_.max_deformation) return false;
+  std::string why;
+  CurvePoint endp;
+  const Control c{ControlKind::CantileverPosition, curve_.z_cs_zero - s_.max_deformation};
+  if (solve_at(c, {&p, &last}, endp, why) || solve_at(c, {&last}, endp, why)) record_contact(std::move(endp));
+  else record_contact(std::move(p));
+  curve_.complete = true;
+  curve_.reason = "reached max_deformation";
+  return true;
+}
+
+bool Tracer::reached_max_force() {
+  if (!s_.max_force || curve_.points.back().obs.force < *s_.max_force) return false;
+  curve_.complete = true;
+  curve_.reason = "reached max_force";
+  return true;
+}
+
+bool Tracer::stalled(size_t& mark, double& mark_dc, double target, const char* steps) {
+  if (curve_.points.size() < mark + 50) return false;
+  if (curve_.points.back().delta_c - mark_dc < target) {
+    curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) + ": 50 " + steps +
+                    " advanced Delta_C by less than one target step";
+    return true;
+  }
+  mark = curve_.points.size();
+  mark_dc = curve_.points.back().delta_c;
+  return false;
+}
+
 bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
                             std::string& why) {
   Control c;
@@ -266,16 +320,7 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
       }
       continue;
     }
-    if (last.obs.force < 0.0 && p.obs.force >= 0.0) {
-      CurvePoint root;
-      if (!find_zero_force(kind, last, p, root)) {
-        curve_.reason = "the zero-force point could not be located";
-        return false;
-      }
-      curve_.z_cs_zero = root.obs.z_cs;
-      record_contact(std::move(root));
-      return true;
-    }
+    if (last.obs.force < 0.0 && p.obs.force >= 0.0) return record_zero_force(kind, last, p);
     approach.push_back(std::move(p));
     h = std::min(h * 1.5, 0.2 * dA);
   }
@@ -308,16 +353,7 @@ bool Tracer::approach_asymmetric(std::vector<CurvePoint>& approach) {
                       "vertical translation, and it ends on a shell hanging from the cantilever";
       return false;
     }
-    if (b.obs.force < 0.0 && p.obs.force >= 0.0) {
-      CurvePoint root;
-      if (!find_zero_force(ControlKind::CantileverPosition, b, p, root)) {
-        curve_.reason = "the zero-force point could not be located";
-        return false;
-      }
-      curve_.z_cs_zero = root.obs.z_cs;
-      record_contact(std::move(root));
-      return true;
-    }
+    if (b.obs.force < 0.0 && p.obs.force >= 0.0) return record_zero_force(ControlKind::CantileverPosition, b, p);
     const double dz = std::abs(p.obs.z_cs - b.obs.z_cs);
     approach.push_back(std::move(p));
     alpha = std::min(1.5, dz > 0.0 ? 0.8 * max_dz / dz : 1.5);
@@ -398,13 +434,8 @@ bool Tracer::settle_zero_force(const CurvePoint& start) {
       continue;
     }
     if ((a.obs.force < 0.0) != (b.obs.force < 0.0)) {
-      CurvePoint root;
-      const bool found = a.obs.force < 0.0 ? find_zero_force(ControlKind::PoleHeight, a, b, root)
-                                           : find_zero_force(ControlKind::PoleHeight, b, a, root);
-      if (!found) break;
-      curve_.z_cs_zero = root.obs.z_cs;
-      record_contact(std::move(root));
-      return true;
+      if (record_zero_force(ControlKind::PoleHeight, a, b)) return true;
+      break;
     }
     a = std::move(b);
     h = std::min(1.5 * h, 0.2 * dA);
@@ -469,16 +500,7 @@ ForceCurve Tracer::run() {
   size_t stall_mark = 0;    // index and Delta_C at the last check for progress
   double stall_dc = curve_.points.back().delta_c;
   for (int step = 0; step < max_steps; ++step) {
-    // Stall exit: 50 accepted steps that moved Delta_C by less than one target step in all.
-    if (curve_.points.size() >= stall_mark + 50) {
-      if (curve_.points.back().delta_c - stall_dc < target) {
-        curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) +
-                        ": 50 steps advanced Delta_C by less than one target step";
-        return curve_;
-      }
-      stall_mark = curve_.points.size();
-      stall_dc = curve_.points.back().delta_c;
-    }
+    if (stalled(stall_mark, stall_dc, target, "steps")) return curve_;
     const CurvePoint& last = curve_.points.back();
     const CurvePoint* prev = curve_.points.size() > 1 ? &curve_.points[curve_.points.size() - 2] : nullptr;
     if (prev == nullptr && !curve_.approach.empty()) prev = &curve_.approach.back();
@@ -501,24 +523,10 @@ ForceCurve Tracer::run() {
         return curve_;
       }
     }
-    const double dc = curve_.z_cs_zero - p.obs.z_cs;
-    if (dc >= s_.max_deformation) {
-      // end exactly at the requested deformation
-      CurvePoint endp;
-      const Control c{ControlKind::CantileverPosition, curve_.z_cs_zero - s_.max_deformation};
-      if (solve_at(c, {&p, &last}, endp, why) || solve_at(c, {&last}, endp, why)) record_contact(std::move(endp));
-      else record_contact(std::move(p));
-      curve_.complete = true;
-      curve_.reason = "reached max_deformation";
-      return curve_;
-    }
-    const double achieved = dc - last.delta_c;
+    const double achieved = (curve_.z_cs_zero - p.obs.z_cs) - last.delta_c;
+    if (finish_at_max_deformation(p, last)) return curve_;
     record_contact(std::move(p));
-    if (s_.max_force && curve_.points.back().obs.force >= *s_.max_force) {
-      curve_.complete = true;
-      curve_.reason = "reached max_force";
-      return curve_;
-    }
+    if (reached_max_force()) return curve_;
     // aim the next pole-height step at a change of Delta_C of `target`
     if (dz > 0.0 && achieved > 0.0) h = std::clamp(dz * target / achieved, 0.5 * dz, 2.0 * dz);
     else if (dz > 0.0) h = 1.5 * dz;
@@ -574,15 +582,7 @@ bool Tracer::run_arclength_branch() {
   double stall_dc = curve_.points.back().delta_c;
   const int max_steps = 50 * std::max(10, s_.points);
   for (int step = 0; step < max_steps; ++step) {
-    if (curve_.points.size() >= stall_mark + 50) {
-      if (curve_.points.back().delta_c - stall_dc < target) {
-        curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) +
-                        ": 50 arclength steps advanced Delta_C by less than one target step";
-        return false;
-      }
-      stall_mark = curve_.points.size();
-      stall_dc = curve_.points.back().delta_c;
-    }
+    if (stalled(stall_mark, stall_dc, target, "arclength steps")) return false;
     const CurvePoint& a = curve_.points[curve_.points.size() - 2];
     const CurvePoint& b = curve_.points.back();
     CurvePoint p;
@@ -595,22 +595,10 @@ bool Tracer::run_arclength_branch() {
     const Eigen::VectorXd d_old = b.u - a.u, d_new = p.u - b.u;
     const double turn = d_new.dot(d_old) / std::max(1e-300, d_new.norm() * d_old.norm()); // cos of the turn
     const bool halved = alpha < alpha_tried;
-    if (curve_.z_cs_zero - p.obs.z_cs >= s_.max_deformation) {
-      CurvePoint endp;
-      const Control c{ControlKind::CantileverPosition, curve_.z_cs_zero - s_.max_deformation};
-      if (solve_at(c, {&p, &b}, endp, why) || solve_at(c, {&b}, endp, why)) record_contact(std::move(endp));
-      else record_contact(std::move(p));
-      curve_.complete = true;
-      curve_.reason = "reached max_deformation";
-      return true;
-    }
+    if (finish_at_max_deformation(p, b)) return true;
     record_contact(std::move(p));
     refine_limit_point();
-    if (s_.max_force && curve_.points.back().obs.force >= *s_.max_force) {
-      curve_.complete = true;
-      curve_.reason = "reached max_force";
-      return true;
-    }
+    if (reached_max_force()) return true;
     // The next secant is this step: scale it toward a Delta_C change of `target`, but where
     // the path turns (near a fold, where Delta_C hardly changes while the shape does) or the
     // step had to be halved, do not lengthen it.
