@@ -25,33 +25,20 @@
 #include "model/model.hpp"
 #include "path/continuation.hpp"
 #include "shooting/multiple_shooting.hpp"
+#include "problems/cli.hpp"
+#include "problems/run_curve.hpp"
 
 using namespace afm;
 
 namespace {
 
-struct Run {
-  model::Model model;
-  std::unique_ptr<shooting::ShootingSolver> solver;
-  path::ForceCurve curve;
-  double step = 0; ///< target Delta_C^ step
-};
+using Run = testcases::Traced;
 
 std::unique_ptr<Run> trace(const model::Case& c, int points, path::Continuation kind) {
-  auto r = std::make_unique<Run>();
-  r->model = model::make_model(c);
   shooting::ShootingSettings s;
   s.integrator = "odeint";
   s.rtol = 1e-8;
-  s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
-  r->solver = std::make_unique<shooting::ShootingSolver>(r->model, s);
-  path::PathSettings ps;
-  ps.continuation = kind;
-  ps.max_deformation = c.run.max_deformation / c.shell.radius;
-  ps.points = points;
-  r->step = ps.max_deformation / (points - 1);
-  r->curve = path::trace_curve(*r->solver, r->model, ps);
-  return r;
+  return testcases::trace(c, points, s, kind);
 }
 
 double f_max(const path::ForceCurve& c) {
@@ -237,23 +224,9 @@ TEST(ArclengthCurve, ThinShellFoldPassedByArclengthNotByZcsSteps) {
 // Case key and command line
 
 namespace {
-std::string tmpdir() {
-  auto d = std::filesystem::temp_directory_path() / ("afm_arc_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
-}
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-int run(const std::string& args, std::string& out) {
-  const std::string log = tmpdir() + "/log.txt";
-  const int rc = std::system((std::string(AFM_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
-  out = slurp(log);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+std::string tmpdir() { return afm::testcases::scratch_dir("arc"); }
+using afm::testcases::slurp;
+int run(const std::string& args, std::string& out) { return afm::testcases::run_afmshell(args, tmpdir(), out); }
 const char* kCase = R"([shell]
 radius = "2.1 um"
 law = "neo-hookean"

@@ -25,31 +25,12 @@
 namespace afm {
 namespace {
 
-struct CapsuleCurve {
-  model::Case c;
-  model::Model m;
-  std::unique_ptr<shooting::ShootingSolver> solver;
-  path::ForceCurve curve;
-};
+using CapsuleCurve = testcases::Traced;
 
 std::unique_ptr<CapsuleCurve> trace_capsule(int points, const std::string& stem = "pla_fig10_R2") {
-  auto t = std::make_unique<CapsuleCurve>();
-  t->c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
-  t->m = model::make_model(t->c);
   shooting::ShootingSettings s;
   s.integrator = "odeint";
-  s.max_pole_deformation = 0.5 * t->c.run.max_deformation / t->c.shell.radius;
-  t->solver = std::make_unique<shooting::ShootingSolver>(t->m, s);
-  path::PathSettings ps;
-  ps.max_deformation = t->c.run.max_deformation / t->c.shell.radius;
-  ps.points = points;
-  ps.solver_for = [s](const model::Model& mt) -> std::unique_ptr<path::EquilibriumSolver> {
-    shooting::ShootingSettings st = s;
-    st.force_pole_to_pole = true;
-    return std::make_unique<shooting::ShootingSolver>(mt, st);
-  };
-  t->curve = path::trace_curve(*t->solver, t->m, ps);
-  return t;
+  return testcases::trace(io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml"), points, s);
 }
 
 const CapsuleCurve& capsule() {

@@ -7,25 +7,12 @@
 #include <sstream>
 #include <string>
 #include <nlohmann/json.hpp>
+#include "problems/cli.hpp"
 
 namespace {
-std::string tmpdir() {
-  auto d = std::filesystem::temp_directory_path() / ("afm_cli_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
-}
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-int run(const std::string& args, std::string& out) {
-  const std::string log = tmpdir() + "/log.txt";
-  const int rc = std::system((std::string(AFM_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
-  out = slurp(log);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+std::string tmpdir() { return afm::testcases::scratch_dir("cli"); }
+using afm::testcases::slurp;
+int run(const std::string& args, std::string& out) { return afm::testcases::run_afmshell(args, tmpdir(), out); }
 std::string write_case(const std::string& name, const std::string& body) {
   const std::string p = tmpdir() + "/" + name + ".toml";
   std::ofstream(p) << body;

@@ -9,6 +9,7 @@
 #include "io/case_file.hpp"
 #include "model/model.hpp"
 #include "problems/cases.hpp"
+#include "problems/fem_jacobian.hpp"
 
 using namespace afm;
 using testcases::at;
@@ -164,30 +165,13 @@ TEST(FemJacobian, MatchesFiniteDifferencesInContact) {
     const double dA = m.cantilever.potential.dA;
     Eigen::VectorXd u = solver.sphere_guess({path::ControlKind::PoleGap, 1.2 * dA});
     ASSERT_TRUE(solver.solve({path::ControlKind::PoleGap, 1.2 * dA}, u).ok);
-    // perturb smoothly so that every term is active and nothing is at equilibrium
-    for (Eigen::Index i = 0; i + 2 < u.size(); ++i) u(i) += 1e-3 * std::sin(0.37 * static_cast<double>(i));
-    u(solver.index_p()) += 1e-3;
+    testcases::perturb_fem_state(solver, u);
     for (auto kind : {path::ControlKind::CantileverPosition, path::ControlKind::PoleGap, path::ControlKind::PoleHeight}) {
-      const path::Control ctl{kind, 0.5};
-      Eigen::VectorXd F, Fp, Fm;
-      Eigen::SparseMatrix<double> J;
-      ASSERT_TRUE(solver.residual(ctl, u, F, &J));
-      const Eigen::MatrixXd Jd(J);
-      double worst = 0, scale = 0;
-      for (Eigen::Index j = 0; j < u.size(); ++j) {
-        const double h = 1e-6 * (j == solver.index_p() ? 1e-2 : 1.0);
-        Eigen::VectorXd up = u, um = u;
-        up(j) += h;
-        um(j) -= h;
-        ASSERT_TRUE(solver.residual(ctl, up, Fp, nullptr));
-        ASSERT_TRUE(solver.residual(ctl, um, Fm, nullptr));
-        const Eigen::VectorXd col = (Fp - Fm) / (2 * h);
-        worst = std::max(worst, (col - Jd.col(j)).lpNorm<Eigen::Infinity>());
-        scale = std::max(scale, Jd.col(j).lpNorm<Eigen::Infinity>());
-      }
+      const auto chk = testcases::fem_jacobian_vs_fd(solver, {kind, 0.5}, u);
+      ASSERT_TRUE(chk.evaluated);
       std::printf("fluid %d control %d: max |J - J_fd| = %.2e (max |J| = %.2e)\n", static_cast<int>(fluid),
-                  static_cast<int>(kind), worst, scale);
-      EXPECT_LT(worst, 1e-6 * scale);
+                  static_cast<int>(kind), chk.worst, chk.scale);
+      EXPECT_LT(chk.worst, 1e-6 * chk.scale);
     }
   }
 }

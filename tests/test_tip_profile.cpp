@@ -19,6 +19,7 @@
 #include "model/model.hpp"
 #include "model/walls.hpp"
 #include "problems/cases.hpp"
+#include "problems/fem_jacobian.hpp"
 #include "shooting/multiple_shooting.hpp"
 #include "shooting/shell_equations.hpp"
 #include "shooting/shell_system.hpp"
@@ -343,26 +344,11 @@ TEST(TipProfile, FemJacobianWithATipMatchesFiniteDifferences) {
     const double dA = m.cantilever.potential.dA;
     Eigen::VectorXd u = solver.sphere_guess({path::ControlKind::PoleGap, 1.2 * dA});
     ASSERT_TRUE(solver.solve({path::ControlKind::PoleGap, 1.2 * dA}, u).ok);
-    for (Eigen::Index i = 0; i + 2 < u.size(); ++i) u(i) += 1e-3 * std::sin(0.37 * static_cast<double>(i));
-    u(solver.index_p()) += 1e-3;
-    const path::Control ctl{path::ControlKind::CantileverPosition, 2.1};
-    Eigen::VectorXd F, Fp, Fm;
-    Eigen::SparseMatrix<double> J;
-    ASSERT_TRUE(solver.residual(ctl, u, F, &J));
-    const Eigen::MatrixXd Jd(J);
-    double worst = 0, scale = 0;
-    for (Eigen::Index j = 0; j < u.size(); ++j) {
-      const double h = 1e-6 * (j == solver.index_p() ? 1e-2 : 1.0);
-      Eigen::VectorXd up = u, um = u;
-      up(j) += h;
-      um(j) -= h;
-      ASSERT_TRUE(solver.residual(ctl, up, Fp, nullptr));
-      ASSERT_TRUE(solver.residual(ctl, um, Fm, nullptr));
-      worst = std::max(worst, ((Fp - Fm) / (2 * h) - Jd.col(j)).lpNorm<Eigen::Infinity>());
-      scale = std::max(scale, Jd.col(j).lpNorm<Eigen::Infinity>());
-    }
-    std::printf("shape %d: FEM Jacobian vs FD %.2e (max |J| = %.2e)\n", static_cast<int>(shape), worst, scale);
-    EXPECT_LT(worst, 1e-6 * scale); // as the flat-wall FEM test
+    testcases::perturb_fem_state(solver, u);
+    const auto chk = testcases::fem_jacobian_vs_fd(solver, {path::ControlKind::CantileverPosition, 2.1}, u);
+    ASSERT_TRUE(chk.evaluated);
+    std::printf("shape %d: FEM Jacobian vs FD %.2e (max |J| = %.2e)\n", static_cast<int>(shape), chk.worst, chk.scale);
+    EXPECT_LT(chk.worst, 1e-6 * chk.scale); // as the flat-wall FEM test
   }
 }
 

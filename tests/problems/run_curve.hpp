@@ -1,5 +1,6 @@
 #pragma once
 // Trace a force curve of a dimensional case with the shooting solver (tests only).
+#include <algorithm>
 #include <memory>
 #include <string>
 #include "analysis/slope_fit.hpp"
@@ -13,10 +14,13 @@ struct Traced {
   model::Model model;
   std::unique_ptr<shooting::ShootingSolver> solver;
   path::ForceCurve curve;
+  double step = 0; ///< the path's target Delta_C^ step
 };
 
-/// With explicit solver settings (max_pole_deformation is set from the case).
-inline std::unique_ptr<Traced> trace(const model::Case& c, int points, shooting::ShootingSettings s) {
+/// With explicit solver settings (max_pole_deformation is set from the case); walls that
+/// differ are reached through the wall homotopy.
+inline std::unique_ptr<Traced> trace(const model::Case& c, int points, shooting::ShootingSettings s,
+                                     path::Continuation continuation = path::Continuation::Natural) {
   auto t = std::make_unique<Traced>();
   t->model = model::make_model(c);
   s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
@@ -24,6 +28,8 @@ inline std::unique_ptr<Traced> trace(const model::Case& c, int points, shooting:
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / c.shell.radius;
   ps.points = points;
+  ps.continuation = continuation;
+  t->step = ps.max_deformation / std::max(1, points - 1);
   ps.solver_for = [s](const model::Model& mt) -> std::unique_ptr<path::EquilibriumSolver> {
     shooting::ShootingSettings st = s; // the wall homotopy's blended models, pole to pole
     st.force_pole_to_pole = true;
