@@ -20,6 +20,7 @@
 
 #include "io/case_file.hpp"
 #include "path/wall_homotopy.hpp"
+#include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
 namespace afm {
@@ -30,7 +31,7 @@ using CapsuleCurve = testcases::Traced;
 std::unique_ptr<CapsuleCurve> trace_capsule(int points, const std::string& stem = "pla_fig10_R2") {
   shooting::ShootingSettings s;
   s.integrator = "odeint";
-  return testcases::trace(io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml"), points, s);
+  return testcases::trace(testcases::repo_case(stem), points, s);
 }
 
 const CapsuleCurve& capsule() {
@@ -106,7 +107,7 @@ TEST(CapsuleCurve, ParaboloidTipGivesTheSphereCurve) {
 }
 
 TEST(WallHomotopy, BlendEndsAreTheSymmetricWallsAndTheCase) {
-  const model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/pla_fig10_R2.toml");
+  const model::Case c = testcases::repo_case("pla_fig10_R2");
   const model::Model m = model::make_model(c);
   ASSERT_TRUE(path::needs_wall_homotopy(m));
   const model::Model m0 = path::blend_cantilever(m, 0.0);

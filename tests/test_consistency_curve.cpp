@@ -5,16 +5,13 @@
 #include <gtest/gtest.h>
 #include <cstdio>
 #include "io/case_file.hpp"
+#include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
 using namespace afm;
 
 namespace {
-model::Case definity(double max_def) {
-  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
-  c.run.max_deformation = max_def;
-  return c;
-}
+using testcases::definity;
 double max_force(const path::ForceCurve& c) {
   double f = 0;
   for (const auto& p : c.points) f = std::max(f, std::abs(p.obs.force));

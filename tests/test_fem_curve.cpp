@@ -5,17 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include "io/case_file.hpp"
+#include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 #include "problems/run_fem_curve.hpp"
 
 using namespace afm;
 
 namespace {
-model::Case definity(double max_def) {
-  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
-  c.run.max_deformation = max_def;
-  return c;
-}
+using testcases::definity;
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <cstdio>
 #include "io/case_file.hpp"
+#include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
 using namespace afm;
@@ -15,11 +16,7 @@ std::unique_ptr<testcases::Traced> trace_mode(const model::Case& c, bool full, i
   s.force_pole_to_pole = full;
   return testcases::trace(c, points, s);
 }
-model::Case definity(double max_def) {
-  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
-  c.run.max_deformation = max_def;
-  return c;
-}
+using testcases::definity;
 } // namespace
 
 TEST(PoleToPoleCurve, SymmetricLimitOfTheFullSolve) {

@@ -14,14 +14,13 @@
 #include <string>
 
 #include "io/case_file.hpp"
+#include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
 namespace afm {
 namespace {
 
-model::Case load(const std::string& stem) {
-  return io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
-}
+using testcases::repo_case;
 
 /// Least-squares slope dF/dDelta_C over Delta_C in [lo, hi] (dimensionless).
 double slope(const path::ForceCurve& c, double lo, double hi) {
@@ -34,7 +33,7 @@ double slope(const path::ForceCurve& c, double lo, double hi) {
 }
 
 TEST(WettingCurve, DifferentFilmsKeepTheReissnerSlopeAndBreakTheSymmetry) {
-  const model::Case cw = load("teaching_wetting"), cs = load("teaching_reissner");
+  const model::Case cw = repo_case("teaching_wetting"), cs = repo_case("teaching_reissner");
   const auto w = testcases::trace(cw, 30, 1e-8, 0, "odeint");
   const auto s = testcases::trace(cs, 30, 1e-8, 0, "odeint");
   ASSERT_TRUE(w->curve.complete) << w->curve.reason;

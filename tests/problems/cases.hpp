@@ -1,6 +1,8 @@
 #pragma once
 // Dimensional cases shared by the solver tests (practice 9 of STYLE-ANCHORS.md).
 #include <cmath>
+#include <string>
+#include "io/case_file.hpp"
 #include "model/case.hpp"
 #include "model/model.hpp"
 #include "path/equilibrium_solver.hpp"
@@ -54,5 +56,17 @@ inline model::Model without_walls(model::Case c) {
 
 /// Control holding the cantilever at z_cs.
 inline path::Control at(double zcs) { return {path::ControlKind::CantileverPosition, zcs}; }
+
+/// cases/<stem>.toml of this repository.
+inline model::Case repo_case(const std::string& stem) {
+  return io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
+}
+
+/// The Definity bubble of Fig. 7, its curve ending at max_def [m].
+inline model::Case definity(double max_def) {
+  model::Case c = repo_case("definity_fig7");
+  c.run.max_deformation = max_def;
+  return c;
+}
 
 } // namespace afm::testcases
