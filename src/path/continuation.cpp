@@ -23,7 +23,7 @@ class Tracer {
   bool find_zero_force(ControlKind kind, const CurvePoint& before, const CurvePoint& after, CurvePoint& root);
   bool approach_adhesive(std::vector<CurvePoint>& approach);
   bool approach_repulsive(std::vector<CurvePoint>& approach);
-  bool approach_asymmetric(std::vector<CurvePoint>& approach);
+  bool approach_by_arclength(std::vector<CurvePoint>& approach);
   bool approach_by_wall_homotopy();
   /// From a state near F = 0 on the contact family: a bracket in the north-pole height and the
   /// zero-force root, recorded as the first contact point.
@@ -301,7 +301,7 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
     approach.push_back(std::move(p));
   }
   // 2. The north-pole height as control down to the zero-force point, located as a root.
-  if (!m_.symmetric()) return approach_asymmetric(approach);
+  if (!m_.symmetric()) return approach_by_arclength(approach);
   const ControlKind kind = ControlKind::PoleHeight;
   double h = std::min(0.1 * dA, s_.max_deformation / std::max(1, s_.points - 1));
   for (int guard = 0; guard < 2000; ++guard) {
@@ -314,7 +314,7 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
         // a fold in the pole height itself (the pole lifting inside the adhesion patch):
         // arclength steps go round it
         if (s_.log) s_.log("pole-height steps stalled (" + why + "): arclength from here");
-        if (approach.size() >= 2) return approach_asymmetric(approach);
+        if (approach.size() >= 2) return approach_by_arclength(approach);
         curve_.reason = "approach stalled before contact: " + why;
         return false;
       }
@@ -328,13 +328,13 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
   return false;
 }
 
-bool Tracer::approach_asymmetric(std::vector<CurvePoint>& approach) {
-  // With different walls the shell hangs stretched between the two films at the end of the
-  // pole-gap approach. Held at its north pole it would let go of the substrate (and reach the
-  // zero force of a shell hanging from the cantilever alone); held at its south pole it meets a
-  // fold where that pole's film stops thinning. Pseudo-arclength steps in (solution, z_cs) go
-  // on from the pole-gap secant until the force changes sign; the zero-force point is then a
-  // root in z_cs, where both films carry the shell.
+bool Tracer::approach_by_arclength(std::vector<CurvePoint>& approach) {
+  // Pseudo-arclength steps in (solution, z_cs) from the secant of the last two approach points
+  // until the force changes sign; the zero-force point is then a root in z_cs. Used where a
+  // pole height is no control: past a fold in the north-pole height (a pole lifting inside a
+  // strong adhesion patch), and for walls that differ without the wall homotopy, where the shell
+  // hangs stretched between the two films (held at its north pole it lets go of the substrate,
+  // held at its south pole it meets a fold where that film stops thinning).
   std::string why;
   double alpha = 1.0;
   const double max_dz = 0.2 * std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
