@@ -9,6 +9,24 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Hardening builds (docs/robustness.md). AFM_SANITIZE=ON instruments everything with
+# AddressSanitizer + UndefinedBehaviorSanitizer (scripts/run-sanitizers.sh, build-asan/);
+# AFM_FUZZ=ON (clang only) adds libFuzzer coverage to everything and builds fuzz/
+# (scripts/fuzz.sh, build-fuzz/).
+option(AFM_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(AFM_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
+if(AFM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AFM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AFM_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(SUNDIALS REQUIRED COMPONENTS cvodes kinsol nvecserial sunmatrixdense sunlinsoldense)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED)
@@ -16,6 +34,7 @@ find_package(GSL REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(libzip REQUIRED) # JPK .jpk-force archives (src/io/import_jpk_force.cpp)
 
 file(GLOB_RECURSE AFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/model/*.cpp
@@ -30,7 +49,8 @@ target_compile_options(afm_core PRIVATE -Wall -Wextra)
 target_link_libraries(afm_core PUBLIC
   SUNDIALS::cvodes SUNDIALS::kinsol SUNDIALS::nvecserial
   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-  Eigen3::Eigen Boost::boost GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  Eigen3::Eigen Boost::boost GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  libzip::zip)
 
 file(GLOB AFM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(afmshell ${AFM_APP_SOURCES})
@@ -51,4 +71,8 @@ endif()
 option(AFM_BUILD_BENCH "Build the benchmarks" ON)
 if(AFM_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+
+if(AFM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
