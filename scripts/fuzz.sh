@@ -7,7 +7,8 @@
 # Environment: FUZZ_MAX_TIME (s, default 1800) bounds each target's run (-max_total_time, a
 # safety bound: a run that hits it reports fewer executions than asked); FUZZ_TIMEOUT (s,
 # default 10) is the time one input may take before libFuzzer calls it a hang (-timeout);
-# FUZZ_BUILD (default build-fuzz) is the build tree, FUZZ_JOBS (default 2) the build's -j.
+# FUZZ_BUILD (default build-fuzz) is the build tree, FUZZ_JOBS (default 2) the build's -j;
+# FUZZ_FLAGS (default -use_value_profile=1) are more libFuzzer flags.
 # Seeds: fuzz/seeds/<name>/, plus cases/*.toml for the case-file target and tests/data/ for
 # the CSV and importer targets. Inputs that grow the coverage are kept in
 # $FUZZ_BUILD/corpus/<target>/ (reused by the next run); crashes, leaks and hangs are saved in
@@ -33,8 +34,8 @@ if [ -z "${FUZZ_NO_BUILD:-}" ]; then
 fi
 
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then
-  for f in fuzz/fuzz_*.cpp; do targets+=("$(basename "$f" .cpp)"); done
+if [ ${#targets[@]} -eq 0 ]; then # every target built: fuzz/fuzz_*.cpp and fuzz_import_<format>
+  for f in "$build"/fuzz/fuzz_*; do [ -x "$f" ] && [ -f "$f" ] && targets+=("$(basename "$f")"); done
 fi
 
 # Seed folders of a target: fuzz/seeds/<name>/ and the repository's own files of that kind.
@@ -66,6 +67,7 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2046
   "$bin" -runs="$runs" -max_total_time="$max_time" -timeout="$timeout" -rss_limit_mb=2048 \
     -max_len=8192 -print_final_stats=1 -artifact_prefix="$root/$artifacts/" "${dict[@]}" \
+    ${FUZZ_FLAGS--use_value_profile=1} \
     "$corpus" $(seeds_of "$t") >"$log" 2>&1
   rc=$?
   end=$(date +%s.%N)

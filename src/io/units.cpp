@@ -145,7 +145,9 @@ double parse_quantity(std::string_view text, Dimension expected, std::string_vie
              std::string(dimension_name(unit->dimension)) + ", but this value is " +
              std::string(dimension_name(expected)),
          expected);
-  return number * unit->si;
+  const double si = number * unit->si;
+  if (!std::isfinite(si)) fail(key, text, "the value in SI is not a finite double", expected);
+  return si;
 }
 
 } // namespace afm::io
