@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   afm::app::add_curve_command(app);
   afm::app::add_crosscheck_command(app);
+  afm::app::add_import_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

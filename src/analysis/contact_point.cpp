@@ -1,0 +1,201 @@
+#include "analysis/contact_point.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace afm::analysis {
+
+namespace {
+
+struct Line {
+  double p0 = 0, p1 = 0, rms = 0;
+  double at(double u) const { return p0 + p1 * u; }
+};
+
+Line fit_line(std::span<const double> u, std::span<const double> f, std::size_t n) {
+  double su = 0, sf = 0, suu = 0, suf = 0;
+  for (std::size_t i = 0; i < n; ++i) su += u[i], sf += f[i], suu += u[i] * u[i], suf += u[i] * f[i];
+  const double den = n * suu - su * su;
+  Line l;
+  l.p1 = den != 0 ? (n * suf - su * sf) / den : 0.0;
+  l.p0 = (sf - l.p1 * su) / n;
+  double r2 = 0;
+  for (std::size_t i = 0; i < n; ++i) r2 += std::pow(f[i] - l.at(u[i]), 2);
+  l.rms = std::sqrt(r2 / std::max<std::size_t>(n - 2, 1));
+  return l;
+}
+
+/// Least squares of the piecewise model for one u_c over the first n points (scaled data).
+struct Piecewise {
+  std::span<const double> x, f;
+  std::size_t n;
+  struct Fit {
+    double rss;
+    Eigen::Vector4d p;
+  };
+  Fit at(double xc) const {
+    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = std::max(x[i] - xc, 0.0);
+      const Eigen::Vector4d row(1.0, std::min(x[i], xc), d, d * d);
+      A += row * row.transpose();
+      b += row * f[i];
+    }
+    Fit r{0, A.ldlt().solve(b)};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = std::max(x[i] - xc, 0.0);
+      r.rss += std::pow(f[i] - (r.p[0] + r.p[1] * std::min(x[i], xc) + r.p[2] * d + r.p[3] * d * d), 2);
+    }
+    return r;
+  }
+};
+
+std::size_t count_above(std::span<const double> x, std::size_t n, double xc) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) k += x[i] > xc;
+  return k;
+}
+
+} // namespace
+
+ContactResult baseline_and_contact(std::span<const double> height, std::span<const double> force,
+                                   double spring_constant, const ContactOptions& o) {
+  const std::size_t n = height.size();
+  if (n < 10 || force.size() != n)
+    throw std::invalid_argument("approach: " + std::to_string(n) + " points; at least 10 needed for baseline and contact point");
+  if (!(spring_constant > 0)) throw std::invalid_argument("spring constant must be > 0 for Delta_C = travel - F/k");
+  ContactResult r;
+  r.travel_sign = height[n - 1] < height[0] ? 1.0 : -1.0;
+  std::vector<double> u(n);
+  for (std::size_t i = 0; i < n; ++i) u[i] = r.travel_sign * (height[0] - height[i]);
+  const double U = *std::max_element(u.begin(), u.end());
+  if (!(U > 0)) throw std::invalid_argument("approach: the height does not move");
+  const double F0 = *std::max_element(force.begin(), force.end()) - *std::min_element(force.begin(), force.end());
+  const double Fs = F0 > 0 ? F0 : 1.0;
+  std::vector<double> x(n), f(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = u[i] / U, f[i] = force[i] / Fs;
+
+  double uc = 0;
+  Line base;
+  if (o.contact_height) {
+    r.method = "given";
+    uc = r.travel_sign * (height[0] - *o.contact_height) / U;
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    if (uc < *lo || uc > *hi)
+      throw std::invalid_argument("--contact-point " + std::to_string(*o.contact_height) + " m is outside the approach's heights [" +
+                                  std::to_string(std::min(height[0], height[n - 1])) + ", " + std::to_string(std::max(height[0], height[n - 1])) + "] m");
+    std::vector<double> xb, fb;
+    for (std::size_t i = 0; i < n; ++i)
+      if (x[i] < uc) xb.push_back(x[i]), fb.push_back(f[i]);
+    if (xb.size() < 3) throw std::invalid_argument("--contact-point leaves fewer than 3 approach points before contact for the baseline");
+    base = fit_line(xb, fb, xb.size());
+    r.fitted_points = xb.size();
+    r.noise = base.rms * Fs;
+  } else {
+    const std::size_t n0 = std::max<std::size_t>(5, n / 5);
+    const Line first = fit_line(x, f, n0);
+    std::vector<double> res(n);
+    for (std::size_t i = 0; i < n; ++i) res[i] = f[i] - first.at(x[i]);
+    const std::size_t imax = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
+    if (res[imax] < 8 * first.rms || imax < n0)
+      throw std::invalid_argument("no contact found in the approach: the force rises " + std::to_string(res[imax] * Fs) +
+                                  " N above the first fifth's baseline (noise " + std::to_string(first.rms * Fs) +
+                                  " N); give the contact point with --contact-point");
+    std::size_t we = imax;
+    for (double frac : {o.fit_fraction, 0.6, 1.0}) {
+      we = imax;
+      while (we > 0 && res[we] > frac * res[imax]) --we;
+      std::size_t rising = 0;
+      for (std::size_t i = 0; i <= we; ++i) rising += res[i] > 0.05 * res[imax];
+      if (rising >= 6) break;
+      we = imax;
+    }
+    const std::size_t nw = we + 1;
+    const Piecewise pw{x, f, nw};
+    const std::size_t jmin = std::max<std::size_t>(3, nw / 20);
+    if (nw < jmin + 6) throw std::invalid_argument("approach: too few points before the force rises to fit a baseline");
+    const std::size_t step = std::max<std::size_t>(1, (nw - jmin) / 300);
+    double best = INFINITY, xbest = x[jmin];
+    std::size_t jbest = jmin;
+    for (std::size_t j = jmin; j + 3 < nw; j += step) {
+      if (count_above(x, nw, x[j]) < 3) continue;
+      const double rss = pw.at(x[j]).rss;
+      if (rss < best) best = rss, xbest = x[j], jbest = j;
+    }
+    const double span = std::abs(x[std::min(jbest + step, nw - 1)] - x[jbest > step ? jbest - step : 0]);
+    const double delta = std::max(span, 1e-12) / 40;
+    for (int m = -20; m <= 20; ++m) {
+      const double xc = xbest + m * delta;
+      if (count_above(x, nw, xc) < 3) continue;
+      const double rss = pw.at(xc).rss;
+      if (rss < best) best = rss, xbest = xc;
+    }
+    const auto fit = pw.at(xbest);
+    const double var = best / static_cast<double>(nw - 5);
+    auto reach = [&](double dir) {
+      double d = delta / 4;
+      double at = 0;
+      for (int m = 0; m < 400; ++m) {
+        const double next = at + d;
+        const double xc = xbest + dir * next;
+        if (xc < x[0] || count_above(x, nw, xc) < 3) return next;
+        if (pw.at(xc).rss - best > var) return next;
+        at = next;
+        if (m % 40 == 39) d *= 2;
+      }
+      return at;
+    };
+    uc = xbest;
+    base = Line{fit.p[0], fit.p[1], std::sqrt(var)};
+    r.method = "piecewise-fit";
+    r.fitted_points = nw;
+    r.noise = std::sqrt(var) * Fs;
+    r.contact_uncertainty = 0.5 * (reach(-1) + reach(1)) * U;
+    if (o.method == ContactMethod::ZeroForce) {
+      r.method = "zero-force";
+      std::size_t j = imax;
+      while (j > 0 && f[j] - base.at(x[j]) > 0) --j;
+      if (j == 0) throw std::invalid_argument("zero-force contact: the baseline-corrected force never crosses zero before its maximum");
+      const double g0 = f[j] - base.at(x[j]), g1 = f[j + 1] - base.at(x[j + 1]);
+      uc = x[j] + (x[j + 1] - x[j]) * (-g0) / (g1 - g0);
+      const std::size_t a = j >= 3 ? j - 3 : 0, b = std::min(j + 5, n);
+      std::vector<double> xs(x.begin() + a, x.begin() + b), gs;
+      for (std::size_t i = a; i < b; ++i) gs.push_back(f[i] - base.at(x[i]));
+      const Line local = fit_line(xs, gs, xs.size());
+      const double slope = std::abs(local.p1);
+      r.contact_uncertainty = (slope > 0 ? base.rms / slope : std::abs(x[j + 1] - x[j])) * U;
+    }
+  }
+  r.contact_height = height[0] - r.travel_sign * uc * U;
+  r.baseline_slope = -r.travel_sign * base.p1 * Fs / U;
+  r.baseline_offset = base.p0 * Fs - r.baseline_slope * height[0];
+  r.contact_row = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double fc = (f[i] - base.at(std::min(x[i], uc))) * Fs;
+    r.rows.push_back(i);
+    r.force.push_back(fc);
+    r.delta_c.push_back((x[i] - uc) * U - fc / spring_constant);
+    if (r.contact_row == n && x[i] >= uc) r.contact_row = i;
+  }
+  return r;
+}
+
+ContactResult baseline_and_contact(const io::ForceCurve& c, const ContactOptions& o) {
+  if (!c.spring_constant)
+    throw std::invalid_argument(c.source + ": Delta_C needs the spring constant; give it with --spring-constant N/m");
+  const auto& h = c.travel_height();
+  if (h.empty()) throw std::invalid_argument(c.source + ": Delta_C needs a height (piezo or measured) column");
+  std::vector<double> ha, fa;
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < c.points(); ++i)
+    if (c.segment[i] == 0) ha.push_back(h[i]), fa.push_back(c.force[i]), rows.push_back(i);
+  ContactResult r = baseline_and_contact(ha, fa, *c.spring_constant, o);
+  r.rows = rows;
+  return r;
+}
+
+} // namespace afm::analysis
