@@ -30,26 +30,29 @@ Line fit_line(std::span<const double> u, std::span<const double> f, std::size_t 
 
 /// Least squares of the piecewise model for one u_c over the first n points (scaled data).
 struct Piecewise {
+  using Vec = Eigen::Matrix<double, 5, 1>;
+  using Mat = Eigen::Matrix<double, 5, 5>;
+  static constexpr int kParams = 6; ///< a, b, c1, c2, c3 and u_c
   std::span<const double> x, f;
   std::size_t n;
   struct Fit {
     double rss;
-    Eigen::Vector4d p;
+    Vec p;
   };
+  static Vec row(double x, double xc) {
+    const double d = std::max(x - xc, 0.0);
+    return Vec(1.0, std::min(x, xc), d, d * d, d * d * d);
+  }
   Fit at(double xc) const {
-    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    Mat A = Mat::Zero();
+    Vec b = Vec::Zero();
     for (std::size_t i = 0; i < n; ++i) {
-      const double d = std::max(x[i] - xc, 0.0);
-      const Eigen::Vector4d row(1.0, std::min(x[i], xc), d, d * d);
-      A += row * row.transpose();
-      b += row * f[i];
+      const Vec r = row(x[i], xc);
+      A.selfadjointView<Eigen::Lower>().rankUpdate(r);
+      b += r * f[i];
     }
-    Fit r{0, A.ldlt().solve(b)};
-    for (std::size_t i = 0; i < n; ++i) {
-      const double d = std::max(x[i] - xc, 0.0);
-      r.rss += std::pow(f[i] - (r.p[0] + r.p[1] * std::min(x[i], xc) + r.p[2] * d + r.p[3] * d * d), 2);
-    }
+    Fit r{0, A.selfadjointView<Eigen::Lower>().ldlt().solve(b)};
+    for (std::size_t i = 0; i < n; ++i) r.rss += std::pow(f[i] - row(x[i], xc).dot(r.p), 2);
     return r;
   }
 };
@@ -135,7 +138,7 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
       if (rss < best) best = rss, xbest = xc;
     }
     const auto fit = pw.at(xbest);
-    const double var = best / static_cast<double>(nw - 5);
+    const double var = best / static_cast<double>(nw - Piecewise::kParams);
     auto reach = [&](double dir) {
       double d = delta / 4;
       double at = 0;
@@ -157,11 +160,27 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
     r.contact_uncertainty = 0.5 * (reach(-1) + reach(1)) * U;
     if (o.method == ContactMethod::ZeroForce) {
       r.method = "zero-force";
-      std::size_t j = imax;
-      while (j > 0 && f[j] - base.at(x[j]) > 0) --j;
-      if (j == 0) throw std::invalid_argument("zero-force contact: the baseline-corrected force never crosses zero before its maximum");
-      const double g0 = f[j] - base.at(x[j]), g1 = f[j + 1] - base.at(x[j + 1]);
-      uc = x[j] + (x[j + 1] - x[j]) * (-g0) / (g1 - g0);
+      std::size_t j = 0;
+      for (int pass = 0; pass < 2; ++pass) {
+        j = imax;
+        while (j > 0 && f[j] - base.at(x[j]) > 0) --j;
+        if (j == 0) throw std::invalid_argument("zero-force contact: the baseline-corrected force never crosses zero before its maximum");
+        const double g0 = f[j] - base.at(x[j]), g1 = f[j + 1] - base.at(x[j + 1]);
+        uc = x[j] + (x[j + 1] - x[j]) * (-g0) / (g1 - g0);
+        if (pass == 1) break;
+        // The baseline again, ending before an adhesive dip: twice the dip's depth-to-crossing
+        // distance before its deepest point.
+        std::size_t jmin = j;
+        for (std::size_t i = 0; i <= j; ++i)
+          if (f[i] - base.at(x[i]) < f[jmin] - base.at(x[jmin])) jmin = i;
+        const double cutoff = x[jmin] - 2 * (uc - x[jmin]);
+        std::size_t nb = 0;
+        while (nb < n && x[nb] < cutoff) ++nb;
+        if (nb < 10) break;
+        base = fit_line(x, f, nb);
+        r.fitted_points = nb;
+        r.noise = base.rms * Fs;
+      }
       const std::size_t a = j >= 3 ? j - 3 : 0, b = std::min(j + 5, n);
       std::vector<double> xs(x.begin() + a, x.begin() + b), gs;
       for (std::size_t i = a; i < b; ++i) gs.push_back(f[i] - base.at(x[i]));

@@ -18,7 +18,7 @@
 namespace afm::analysis {
 
 enum class ContactMethod {
-  /// F = a + b min(u, u_c) + c1 d + c2 d^2 with d = max(u - u_c, 0), least squares over the
+  /// F = a + b min(u, u_c) + c1 d + c2 d^2 + c3 d^3, d = max(u - u_c, 0), least squares over the
   /// approach up to `fit_fraction` of the force rise; u_c minimises the residual sum of
   /// squares, its 1-sigma uncertainty is where that sum rises by the residual variance.
   PiecewiseFit,
