@@ -168,11 +168,12 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
         const double g0 = f[j] - base.at(x[j]), g1 = f[j + 1] - base.at(x[j + 1]);
         uc = x[j] + (x[j + 1] - x[j]) * (-g0) / (g1 - g0);
         if (pass == 1) break;
-        // The baseline again, ending before an adhesive dip: twice the dip's depth-to-crossing
-        // distance before its deepest point.
+        // The baseline again, ending before an adhesive dip (deeper than 5 noise): twice the
+        // dip's depth-to-crossing distance before its deepest point.
         std::size_t jmin = j;
         for (std::size_t i = 0; i <= j; ++i)
           if (f[i] - base.at(x[i]) < f[jmin] - base.at(x[jmin])) jmin = i;
+        if (f[jmin] - base.at(x[jmin]) > -5 * base.rms) break;
         const double cutoff = x[jmin] - 2 * (uc - x[jmin]);
         std::size_t nb = 0;
         while (nb < n && x[nb] < cutoff) ++nb;
