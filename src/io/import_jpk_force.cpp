@@ -7,6 +7,7 @@
 #include <zip.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -225,7 +226,7 @@ ForceCurve read_jpk_force(const std::filesystem::path& path, const ImportOptions
     r.props.insert(general.begin(), general.end());
     for (const auto& [k, v] : r.props) c.header["segments"][std::to_string(s)][k] = v;
     const double np = r.number("force-segment-header.num-points");
-    if (!(np >= 0) || np != static_cast<std::size_t>(np)) fail(zip.path, 0, 0, "force-segment-header.num-points is not a count in " + r.where);
+    if (!(np >= 0 && np <= 1e9) || np != std::floor(np)) fail(zip.path, 0, 0, "force-segment-header.num-points is not a count in " + r.where);
     const auto n = static_cast<std::size_t>(np);
     const std::string* style = r.get("force-segment-header.settings.style");
     names.push_back(style ? *style : "segment " + std::to_string(s));
