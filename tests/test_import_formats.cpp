@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "analysis/contact_point.hpp"
 #include "io/force_curve.hpp"
@@ -123,6 +124,45 @@ TEST(ImportFormats, JpkTextExport) {
   EXPECT_DOUBLE_EQ(*c.spring_constant, kTruth.k);
   EXPECT_FALSE(c.height_measured.empty());
   EXPECT_EQ(c.header["force-settings.type"], "relative-force-settings");
+  expect_recovered(c);
+}
+
+TEST(ImportFormats, JpkTextExportWithPauseAndInstrumentColumns) {
+  // The columns and units of a CellHesion export, and an extended pause between the segments.
+  std::ostringstream o;
+  o << "# TEXT EXPORT\n# force-settings.extended-pause-time: 0.05\n#\n";
+  const char* names[] = {"extend", "pause", "retract"};
+  for (int s = 0; s < 3; ++s) {
+    o << "# segmentIndex: " << s << "\n# recorded-num-points: 3000\n# segment: " << names[s] << "\n"
+      << "# columns: smoothedMeasuredHeight vDeflection height cellhesion-height smoothedCapacitiveSensorHeight "
+         "capacitiveSensorHeight measuredHeight seriesTime time\n"
+      << "# heightMultiplier: 0.7\n# sensitivity: " << afm::testdata::g(kTruth.sensitivity) << "\n# springConstant: "
+      << afm::testdata::g(kTruth.k) << "\n# calibrationSlots: nominal force nominal calibrated nominal nominal nominal elapsed elapsed\n"
+      << "# units: m N m m m m m s s\n#\n";
+    auto row = [&](std::size_t i, double t) {
+      const std::string h = afm::testdata::g(kCurve.height[i] + 5e-6, 9);
+      o << h << ' ' << afm::testdata::g(kCurve.force[i], 9) << ' ' << afm::testdata::g(kCurve.height[i], 9) << ' '
+        << afm::testdata::g(kCurve.height[i] * 0.7, 9) << ' ' << h << ' ' << h << ' ' << h << ' ' << afm::testdata::g(t) << ' '
+        << afm::testdata::g(t) << "\n";
+    };
+    if (s == 1)
+      for (int i = 0; i < 50; ++i) row(kTruth.approach - 1, kCurve.time[kTruth.approach - 1] + 1e-3 * i);
+    else
+      for (std::size_t i = 0; i < kCurve.time.size(); ++i)
+        if (kCurve.segment[i] == (s ? 1 : 0)) row(i, kCurve.time[i]);
+    o << "\n";
+  }
+  const fs::path p = scratch() / "pause.txt";
+  afm::testdata::write(p, o.str());
+  const auto c = afm::io::read_force_file(p, {});
+  ASSERT_EQ(c.segments.size(), 3u);
+  EXPECT_EQ(c.segments[0].name, "extend");
+  EXPECT_EQ(c.segments[1].name, "retract");
+  EXPECT_EQ(c.segments[1].points, kTruth.retract);
+  EXPECT_EQ(c.segments[2].name, "pause");
+  EXPECT_EQ(c.segments[2].points, 50u);
+  EXPECT_EQ(c.segment[kTruth.approach], 2) << "rows stay in file order, the pause numbered 2";
+  EXPECT_NEAR(c.height_measured[0] - c.height_piezo[0], 5e-6, 1e-12);
   expect_recovered(c);
 }
 

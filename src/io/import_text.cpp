@@ -190,13 +190,33 @@ void assign_segments(ForceCurve& curve, const std::vector<std::string>& names) {
         for (std::size_t i = turn + 1; i < n; ++i) curve.segment[i] = 1;
     }
   }
+  std::vector<std::string> named = names;
+  if (!names.empty()) {
+    // File segments by their role: the first extend/approach is 0, the first retract 1,
+    // the others (pauses) 2, 3, ... in file order.
+    std::vector<int> role(names.size(), -1);
+    auto first = [&](std::initializer_list<const char*> keys, int r) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        for (const char* k : keys)
+          if (role[i] < 0 && lower(names[i]) == k) return void(role[i] = r);
+    };
+    first({"extend", "approach"}, 0);
+    first({"retract"}, 1);
+    int next = 2;
+    for (int& r : role)
+      if (r < 0) r = next++;
+    named.assign(static_cast<std::size_t>(next), "");
+    for (std::size_t i = 0; i < names.size(); ++i) named[role[i]] = names[i];
+    for (int& s : curve.segment)
+      if (s >= 0 && static_cast<std::size_t>(s) < role.size()) s = role[s];
+  }
   curve.segments.clear();
   int max_seg = -1;
   for (int s : curve.segment) max_seg = std::max(max_seg, s);
   for (int s = 0; s <= max_seg; ++s) {
     SegmentInfo info{s, "", 0};
     info.points = static_cast<std::size_t>(std::count(curve.segment.begin(), curve.segment.end(), s));
-    if (static_cast<std::size_t>(s) < names.size()) info.name = names[s];
+    if (static_cast<std::size_t>(s) < named.size() && !named[s].empty()) info.name = named[s];
     else info.name = s == 0 ? "approach" : s == 1 ? "retract" : "pause";
     curve.segments.push_back(info);
   }

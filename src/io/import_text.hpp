@@ -52,7 +52,9 @@ std::string_view quantity_name(Quantity q);
 std::string allowed_units(Quantity q);
 
 /// Rows from the file's segment column or, without one, approach up to the height's extreme
-/// and retract after it; fills curve.segments with point counts and default names.
+/// and retract after it; fills curve.segments with point counts and names. With `names` (the
+/// file's segment i is named names[i]) segments are renumbered by role: the first extend or
+/// approach 0, the first retract 1, the others (pauses) 2, 3, ... in file order.
 void assign_segments(ForceCurve& curve, const std::vector<std::string>& names = {});
 
 } // namespace afm::io::detail
