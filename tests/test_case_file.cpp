@@ -159,7 +159,7 @@ TEST(CaseFile, DefaultsAreThoseOfCaseHpp) {
   EXPECT_EQ(c.run.integrator, "cvodes");
   EXPECT_DOUBLE_EQ(c.run.tolerance, 1e-8);
   EXPECT_EQ(c.run.segments, 0);
-  EXPECT_TRUE(c.run.snapshots.empty());
+  expect_lengths(c.run.snapshots, {100e-9, 200e-9, 300e-9, 400e-9}); // a quarter of max_deformation apart
   EXPECT_EQ(c.run.points, defaults.run.points);
   EXPECT_DOUBLE_EQ(c.fluid.polytropic_exponent, defaults.fluid.polytropic_exponent);
 }
@@ -377,7 +377,7 @@ TEST(CaseFileErrors, WallShapes) {
 }
 
 TEST(CaseFileErrors, EmptyName) {
-  expect_error("[case]\nname = \"\"\n" + kMinimal, {"[case] name = \"\": must not be empty"});
+  expect_error("[case]\nname = \"\"\n" + kMinimal, {"[case] name = \"\": must be a folder name"});
 }
 
 TEST(CaseFileErrors, NotToml) {

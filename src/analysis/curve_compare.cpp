@@ -135,6 +135,20 @@ bool is_deformation_name(const std::string& n) {
 }
 bool is_force_name(const std::string& n) { return n == "force" || n == "load" || n == "f"; }
 
+/// `text` with control bytes as \xNN: messages never echo a binary header raw.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (unsigned char ch : text) {
+    if (ch >= 0x20 && ch != 0x7f) out += static_cast<char>(ch);
+    else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", ch);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 } // namespace
 
 namespace {
@@ -557,6 +571,7 @@ SampledCurve read_force_csv(const std::string& path) {
   int lineno = 0;
   while (std::getline(f, line)) {
     ++lineno;
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3); // a UTF-8 byte-order mark
     const std::string t = lower_trim(line);
     if (t.empty() || t[0] == '#') continue;
     header = line;
@@ -570,6 +585,7 @@ SampledCurve read_force_csv(const std::string& path) {
     else if (header.find('\t') != std::string::npos) sep = '\t';
   }
   const auto cells = split(header, sep);
+  const std::string shown = printable(header);
   int col_d = -1, col_f = -1;
   double fac_d = 1, fac_f = 1;
   for (size_t i = 0; i < cells.size(); ++i) {
@@ -580,13 +596,13 @@ SampledCurve read_force_csv(const std::string& path) {
     if ((isd && col_d >= 0) || (isf && col_f >= 0)) continue; // the first of each wins
     const auto fac = isd ? length_factor(unit) : force_factor(unit);
     if (!fac)
-      throw std::runtime_error(path + ": header '" + header + "': column '" + lower_trim(cells[i]) + "' has " +
-                               (unit.empty() ? std::string("no unit") : "unknown unit '" + unit + "'") + "; " + kAllowed);
+      throw std::runtime_error(path + ": header '" + shown + "': column '" + printable(lower_trim(cells[i])) + "' has " +
+                               (unit.empty() ? std::string("no unit") : "unknown unit '" + printable(unit) + "'") + "; " + kAllowed);
     if (isd) { col_d = static_cast<int>(i); fac_d = *fac; }
     else { col_f = static_cast<int>(i); fac_f = *fac; }
   }
   if (col_d < 0 || col_f < 0)
-    throw std::runtime_error(path + ": header '" + header + "': cannot identify the " +
+    throw std::runtime_error(path + ": header '" + shown + "': cannot identify the " +
                              (col_d < 0 ? std::string("deformation") : std::string("force")) + " column; " + kAllowed);
   std::vector<std::pair<double, double>> pts;
   while (std::getline(f, line)) {
@@ -597,18 +613,18 @@ SampledCurve read_force_csv(const std::string& path) {
     auto num = [&](int col) {
       if (col >= static_cast<int>(v.size()))
         throw std::runtime_error(path + " line " + std::to_string(lineno) + ": missing column '" +
-                                 lower_trim(cells[col]) + "' (header '" + header + "')");
+                                 printable(lower_trim(cells[col])) + "' (header '" + shown + "')");
       const std::string s = lower_trim(v[col]);
       char* end = nullptr;
       const double x = std::strtod(s.c_str(), &end);
       if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(x))
         throw std::runtime_error(path + " line " + std::to_string(lineno) + ", column '" + lower_trim(cells[col]) +
-                                 "': cannot parse '" + s + "' as a finite number (header '" + header + "')");
+                                 "': cannot parse '" + printable(s) + "' as a finite number (header '" + shown + "')");
       return x;
     };
     pts.emplace_back(num(col_d) * fac_d, num(col_f) * fac_f);
   }
-  if (pts.empty()) throw std::runtime_error(path + ": no data rows after the header '" + header + "'");
+  if (pts.empty()) throw std::runtime_error(path + ": no data rows after the header '" + shown + "'");
   std::stable_sort(pts.begin(), pts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   SampledCurve s;
   s.label = std::filesystem::path(path).filename().string();

@@ -9,6 +9,8 @@
 
 #include "analysis/curve_compare.hpp"
 #include "app/commands.hpp"
+#include "app/mesh_check.hpp"
+#include "app/run_overrides.hpp"
 #include "app/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
@@ -20,9 +22,13 @@ namespace {
 
 struct CrosscheckOptions {
   std::string case_path, out_dir, against, solver;
-  int elements = 0;
-  int points = 0;
+  std::string elements, points; ///< as typed (checked by io::check_run); empty: the case's
   double tolerance = 5e-3;
+};
+
+/// A solver outcome (no contact, nothing to compare): exit code 3, not bad input.
+struct Stopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct Traced {
@@ -36,6 +42,8 @@ Traced trace(const model::Case& c, const model::Model& m) {
   nlohmann::json settings;
   t.solver = make_solver(m, c, settings);
   t.name = t.solver->name();
+  const std::string note = check_fem_mesh(*t.solver, m, "FEM with [run] segments = " + std::to_string(c.run.segments));
+  if (!note.empty()) std::fprintf(stderr, "afmshell crosscheck: %s\n", note.c_str());
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / m.scales.length;
   if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
@@ -45,7 +53,7 @@ Traced trace(const model::Case& c, const model::Model& m) {
   const double end = t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * m.scales.length;
   std::printf("  %-8s (%d unknowns): %s, %zu points up to Delta_C = %.1f nm%s%s\n", t.name.c_str(),
               settings["unknowns"].get<int>(), t.curve.complete ? "complete" : "STOPPED", t.curve.points.size(),
-              end * 1e9, t.curve.complete ? "" : ": ", t.curve.complete ? "" : t.curve.reason.c_str());
+              end * 1e9, t.curve.complete ? "" : ": ", t.curve.complete ? "" : io::finite_text(t.curve.reason).c_str());
   return t;
 }
 
@@ -70,7 +78,7 @@ double curve_end(const Traced& t, const model::Model& m) {
 
 int run_crosscheck(CrosscheckOptions o) {
   model::Case c = io::read_case(o.case_path);
-  if (o.points > 0) c.run.points = o.points;
+  apply_overrides(c, RunOverrides{.points = o.points});
   if (o.out_dir.empty()) o.out_dir = "out/" + c.name + "/crosscheck";
   std::optional<analysis::SampledCurve> external;
   if (!o.against.empty()) external = analysis::read_force_csv(o.against); // fail before tracing
@@ -84,12 +92,11 @@ int run_crosscheck(CrosscheckOptions o) {
                 c.run.points, c.run.max_deformation * 1e9);
     model::Case cs = c, cf = c;
     cs.run.solver = model::SolverKind::Shooting;
-    cf.run.solver = model::SolverKind::Fem;
-    if (o.elements > 0) cf.run.segments = o.elements;
-    else if (c.run.solver != model::SolverKind::Fem) cf.run.segments = 0; // [run] segments are shooting segments
+    if (c.run.solver != model::SolverKind::Fem) cf.run.segments = 0; // [run] segments are shooting segments
+    apply_overrides(cf, RunOverrides{.solver = "fem", .elements = o.elements});
     Traced a = trace(cs, m), b = trace(cf, m);
     const double end = std::min(curve_end(a, m), curve_end(b, m));
-    if (end <= 0) throw std::runtime_error("no common contact branch to compare (a curve did not get into contact)");
+    if (end <= 0) throw Stopped("no common contact branch to compare (a curve did not get into contact)");
     const int n = std::max(2, c.run.points);
     std::vector<double> grid;
     for (int k = 1; k <= n; ++k) grid.push_back(end * k / n);
@@ -107,10 +114,8 @@ int run_crosscheck(CrosscheckOptions o) {
     if (!a.curve.complete || !b.curve.complete)
       std::printf("  note: a curve stopped early; compared up to Delta_C = %.1f nm only\n", end * 1e9);
   } else {
-    if (o.solver == "fem") c.run.solver = model::SolverKind::Fem;
-    else if (o.solver.empty() || o.solver == "shooting") c.run.solver = model::SolverKind::Shooting;
-    else throw std::invalid_argument("--solver " + o.solver + ": allowed: shooting, fem");
-    if (c.run.solver == model::SolverKind::Fem && o.elements > 0) c.run.segments = o.elements;
+    apply_overrides(c, RunOverrides{.solver = o.solver.empty() ? "shooting" : o.solver,
+                                    .elements = c.run.solver == model::SolverKind::Fem || o.solver == "fem" ? o.elements : ""});
     std::printf("afmshell crosscheck: %s against %s (%zu points read)\n", c.name.c_str(), o.against.c_str(),
                 external->delta_c.size());
     Traced a = trace(c, m);
@@ -119,7 +124,11 @@ int run_crosscheck(CrosscheckOptions o) {
     if (dropped > 0)
       std::printf("  note: %d points of %s outside afmshell's curve (0 to %.1f nm) not compared\n", dropped,
                   o.against.c_str(), end * 1e9);
-    if (external->delta_c.empty()) throw std::runtime_error(o.against + ": no point within afmshell's curve");
+    if (external->delta_c.empty()) {
+      const std::string why = o.against + ": no point within afmshell's curve (0 to " + std::to_string(end * 1e9) + " nm)";
+      if (!a.curve.complete) throw Stopped(why);
+      throw std::invalid_argument(why);
+    }
     auto sa = analysis::sample_curve(*a.solver, m, a.curve, external->delta_c, "afmshell-" + a.name);
     print_solve_notes(sa);
     cmp = analysis::compare_curves(sa, *external, o.tolerance);
@@ -147,9 +156,8 @@ void add_crosscheck_command(CLI::App& app) {
                     "force-deformation curve from another code; writes DIR/crosscheck.json. Exit code 4 "
                     "when |dF| exceeds the tolerance somewhere.");
   sub->add_option("case", opts->case_path, "case file (TOML, SI units; see cases/)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--elements", opts->elements, "number of FEM elements (default 400)")->check(CLI::Range(4, 20000));
-  sub->add_option("--points", opts->points, "override [run] points (curve points and comparison points)")
-      ->check(CLI::Range(2, 100000));
+  sub->add_option("--elements", opts->elements, "number of FEM elements (4..20000, default 400)");
+  sub->add_option("--points", opts->points, "override [run] points (curve points and comparison points, 2..100000)");
   sub->add_option("--tolerance", opts->tolerance, "allowed |dF| relative to the largest force (default 0.005)")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--out,-o", opts->out_dir, "output directory (default out/<case name>/crosscheck)");
@@ -158,7 +166,13 @@ void add_crosscheck_command(CLI::App& app) {
                   "Deformation (nm),Force (nN))")->check(CLI::ExistingFile);
   sub->add_option("--solver", opts->solver, "afmshell solver for --against: shooting (default) | fem");
   sub->callback([opts]() {
-    const int rc = run_crosscheck(*opts);
+    int rc = 0;
+    try {
+      rc = run_crosscheck(*opts);
+    } catch (const Stopped& e) {
+      std::fprintf(stderr, "afmshell crosscheck: stopped: %s\n", e.what());
+      rc = 3;
+    }
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

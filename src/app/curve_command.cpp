@@ -9,13 +9,17 @@
 #include <memory>
 
 #include "app/commands.hpp"
+#include "app/mesh_check.hpp"
+#include "app/progress_line.hpp"
+#include "app/run_folder.hpp"
+#include "app/run_overrides.hpp"
+#include "app/run_plot.hpp"
 #include "app/solver_factory.hpp"
+#include "app/watchdog.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
-#include "fem/fem_solver.hpp"
-#include "shooting/multiple_shooting.hpp"
 
 #ifndef AFM_PLOT_SCRIPT
 #define AFM_PLOT_SCRIPT ""
@@ -27,17 +31,15 @@ namespace {
 struct CurveOptions {
   std::string case_path;
   std::string out_dir;
-  std::string solver;
-  std::string integrator;
-  std::string continuation; ///< natural | arclength; empty: the case's [run] continuation
-  int points = 0;
-  double tolerance = 0;
-  int segments = -1;
-  int elements = 0; ///< FEM elements; > 0 overrides segments (the FEM reads them as its element count)
+  RunOverrides run;
+  double solve_timeout = 300; ///< seconds without a finished solve before the run ends (0: none)
   bool plot = true;
   bool quiet = false;
   bool verbose = false;
 };
+
+const std::vector<std::string> kOwned{"curve.csv", "asymptotes.csv", "metadata.json", "shapes", "curve.png",
+                                      "shapes.png"};
 
 std::string nm_label(double meters) {
   char buf[64];
@@ -45,28 +47,57 @@ std::string nm_label(double meters) {
   return buf;
 }
 
+void print_summary(const std::string& dir, const model::Model& m, const path::ForceCurve& curve, double secs,
+                   std::size_t shapes) {
+  const double L = m.scales.length, Fs = m.scales.force();
+  double fmax = 0;
+  for (const auto& p : curve.points) fmax = std::max(fmax, p.obs.force);
+  std::printf("  status: %s (%s)\n", curve.complete ? "complete" : "stopped", io::finite_text(curve.reason).c_str());
+  std::printf("  %zu points up to Delta_C = %.1f nm, F_max = %.4g nN, %.2f s (%d solves)\n", curve.points.size(),
+              curve.points.empty() ? 0.0 : curve.points.back().delta_c * L * 1e9, fmax * Fs * 1e9, secs, curve.solves);
+  if (curve.buckling.found)
+    std::printf("  buckling at Delta_C = %.1f nm (F = %.4g nN)\n", curve.buckling.delta_c * L * 1e9,
+                curve.buckling.force * Fs * 1e9);
+  else
+    std::printf("  no buckling up to the end of the curve\n");
+  if (!curve.limit_points.empty()) {
+    std::printf("  %zu limit point(s) (Delta_C reverses) at Delta_C =", curve.limit_points.size());
+    for (double d : curve.limit_points) std::printf(" %.2f", d * L * 1e9);
+    std::printf(" nm\n");
+  }
+  if (curve.ring_contact.found)
+    std::printf("  contact first a ring at Delta_C = %.1f nm\n", curve.ring_contact.delta_c * L * 1e9);
+  if (curve.curvature_sign_change.found)
+    std::printf("  pole curvature changes sign at Delta_C = %.1f nm (not a buckling point)\n",
+                curve.curvature_sign_change.delta_c * L * 1e9);
+  std::printf("  wrote %s/curve.csv, metadata.json, shapes/ (%zu)\n", dir.c_str(), shapes);
+}
+
+/// Draws the staged run; a failed plot is said on stderr and leaves the exit code alone.
+void plot(const RunFolder& folder, bool quiet) {
+  const PlotOutcome p = run_plot("/usr/bin/python3", AFM_PLOT_SCRIPT, folder.staging());
+  if (p.ran) {
+    if (!quiet) std::printf("  plot: %s/curve.png\n", folder.dir().c_str());
+    return;
+  }
+  std::fprintf(stderr, "afmshell curve: plot failed (%s); the curve and its files are complete, the exit code is "
+                       "the curve's\n", p.why.c_str());
+}
+
 int run_curve(CurveOptions o) {
   model::Case c = io::read_case(o.case_path);
-  if (!o.solver.empty()) {
-    if (o.solver == "shooting") c.run.solver = model::SolverKind::Shooting;
-    else if (o.solver == "fem") c.run.solver = model::SolverKind::Fem;
-    else throw std::invalid_argument("--solver " + o.solver + ": allowed: shooting, fem");
-  }
-  if (!o.integrator.empty()) c.run.integrator = o.integrator;
-  if (!o.continuation.empty()) {
-    if (o.continuation == "natural") c.run.continuation = model::ContinuationKind::Natural;
-    else if (o.continuation == "arclength") c.run.continuation = model::ContinuationKind::Arclength;
-    else throw std::invalid_argument("--continuation " + o.continuation + ": allowed: natural, arclength");
-  }
-  if (o.points > 0) c.run.points = o.points;
-  if (o.tolerance > 0) c.run.tolerance = o.tolerance;
-  if (o.segments >= 0) c.run.segments = o.segments;
+  apply_overrides(c, o.run);
   const model::Model m = model::make_model(c);
   nlohmann::json settings;
   auto solver = make_solver(m, c, settings);
+  const std::string mesh_note =
+      check_fem_mesh(*solver, m, o.run.elements.empty() ? "[run] segments = " + std::to_string(c.run.segments)
+                                                        : "--elements " + o.run.elements);
+  if (!mesh_note.empty()) std::fprintf(stderr, "afmshell curve: %s\n", mesh_note.c_str());
 
   if (o.out_dir.empty()) o.out_dir = "out/" + c.name;
-  std::filesystem::create_directories(o.out_dir + "/shapes");
+  RunFolder folder(o.out_dir, kOwned);
+  std::filesystem::create_directories(folder.path("shapes"));
 
   const double L = m.scales.length, Fs = m.scales.force();
   path::PathSettings ps;
@@ -76,67 +107,44 @@ int run_curve(CurveOptions o) {
   ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                              : path::Continuation::Natural;
   ps.solver_for = homotopy_solvers(c);
-  const bool tty = !o.quiet && isatty(STDERR_FILENO);
-  if (tty)
-    ps.progress = [&](double frac, const path::Observables& ob) {
-      std::fprintf(stderr, "\r  %5.1f%%  Delta_C = %8.2f nm  F = %10.4g nN   ", 100.0 * frac,
-                   frac * c.run.max_deformation * 1e9, ob.force * Fs * 1e9);
-    };
-  if (o.verbose) ps.log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+  Watchdog watchdog(o.solve_timeout, [&] {
+    std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve finished within %g s (--solve-timeout); "
+                         "nothing written to %s\n", o.solve_timeout, folder.dir().c_str());
+    folder.abandon();
+  });
+  ProgressLine progress(!o.quiet && isatty(STDERR_FILENO), c.run.max_deformation);
+  ps.progress = [&](double frac, const path::Observables& ob) {
+    watchdog.beat();
+    progress.update(frac, ob.force * Fs);
+  };
+  ps.log = [&](const std::string& line) {
+    watchdog.beat();
+    if (o.verbose) std::fprintf(stderr, "  %s\n", line.c_str());
+  };
   if (!o.quiet)
     std::printf("afmshell curve: %s  (kb^ = %.3g, PA^ = %.3g, W0^ = %.3g, %s solver, %d unknowns)\n",
                 c.name.c_str(), m.groups.kb_hat, m.groups.PA_hat, m.groups.W0_hat, solver->name().c_str(),
                 settings["unknowns"].get<int>());
   const auto t0 = std::chrono::steady_clock::now();
   const path::ForceCurve curve = path::trace_curve(*solver, m, ps);
-  if (tty) std::fprintf(stderr, "\n");
 
-  std::vector<double> snaps = c.run.snapshots;
-  if (snaps.empty())
-    for (double f : {0.25, 0.5, 0.75, 1.0}) snaps.push_back(f * c.run.max_deformation);
   std::vector<double> snaps_hat;
-  for (double d : snaps) snaps_hat.push_back(d / L);
+  for (double d : c.run.snapshots) snaps_hat.push_back(d / L);
   const auto profiles = path::snapshot_profiles(*solver, curve, snaps_hat);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  io::write_curve_csv(o.out_dir + "/curve.csv", m, curve);
+  io::write_curve_csv(folder.path("curve.csv"), m, curve);
   for (const auto& [d, prof] : profiles)
-    io::write_profile_csv(o.out_dir + "/shapes/shape_" + nm_label(d * L) + ".csv", m, prof);
+    io::write_profile_csv(folder.path("shapes/shape_" + nm_label(d * L) + ".csv"), m, prof);
   io::RunInfo info{solver->name(), settings, secs};
-  io::write_text_atomically(o.out_dir + "/metadata.json", io::metadata(c, m, curve, info).dump(2) + "\n");
+  nlohmann::json meta = io::metadata(c, m, curve, info);
+  io::write_text_atomically(folder.path("metadata.json"), meta.dump(2) + "\n");
 
-  if (!o.quiet) {
-    double fmax = 0;
-    for (const auto& p : curve.points) fmax = std::max(fmax, p.obs.force);
-    std::printf("  status: %s (%s)\n", curve.complete ? "complete" : "stopped", curve.reason.c_str());
-    std::printf("  %zu points up to Delta_C = %.1f nm, F_max = %.4g nN, %.2f s (%d solves)\n", curve.points.size(),
-                curve.points.empty() ? 0.0 : curve.points.back().delta_c * L * 1e9, fmax * Fs * 1e9, secs, curve.solves);
-    if (curve.buckling.found)
-      std::printf("  buckling at Delta_C = %.1f nm (F = %.4g nN)\n", curve.buckling.delta_c * L * 1e9,
-                  curve.buckling.force * Fs * 1e9);
-    else
-      std::printf("  no buckling up to the end of the curve\n");
-    if (!curve.limit_points.empty()) {
-      std::printf("  %zu limit point(s) (Delta_C reverses) at Delta_C =", curve.limit_points.size());
-      for (double d : curve.limit_points) std::printf(" %.2f", d * L * 1e9);
-      std::printf(" nm\n");
-    }
-    if (curve.ring_contact.found)
-      std::printf("  contact first a ring at Delta_C = %.1f nm\n", curve.ring_contact.delta_c * L * 1e9);
-    if (curve.curvature_sign_change.found)
-      std::printf("  pole curvature changes sign at Delta_C = %.1f nm (not a buckling point)\n",
-                  curve.curvature_sign_change.delta_c * L * 1e9);
-    std::printf("  wrote %s/curve.csv, metadata.json, shapes/ (%zu)\n", o.out_dir.c_str(), profiles.size());
-  }
-  if (o.plot && !curve.points.empty()) {
-    const std::string script = AFM_PLOT_SCRIPT;
-    if (!script.empty() && std::filesystem::exists(script) && std::filesystem::exists("/usr/bin/python3")) {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "'";
-      if (std::system(cmd.c_str()) == 0 && !o.quiet) std::printf("  plot: %s/curve.png\n", o.out_dir.c_str());
-    } else if (!o.quiet) {
-      std::printf("  plot skipped (validation/plot_curve.py or /usr/bin/python3 with matplotlib not found)\n");
-    }
-  }
+  if (!o.quiet) print_summary(folder.dir(), m, curve, secs, profiles.size());
+  else if (!curve.complete)
+    std::fprintf(stderr, "afmshell curve: stopped: %s\n", io::finite_text(curve.reason).c_str());
+  if (o.plot && !curve.points.empty()) plot(folder, o.quiet);
+  folder.commit();
   return curve.complete ? 0 : 3;
 }
 
@@ -146,25 +154,30 @@ void add_curve_command(CLI::App& app) {
   auto opts = std::make_shared<CurveOptions>();
   CLI::App* sub = app.add_subcommand(
       "curve", "Trace the force-deformation curve of one case: writes DIR/curve.csv (SI units), "
-               "DIR/metadata.json, DIR/shapes/*.csv and DIR/curve.png. Exit code 3 when the curve "
-               "stopped before max_deformation (the reason is in metadata.json).");
+               "DIR/metadata.json, DIR/shapes/*.csv and DIR/curve.png. Exit code 0 complete, 2 bad input, "
+               "3 when the curve stopped before max_deformation (the reason is printed and in metadata.json).");
   sub->add_option("case", opts->case_path, "case file (TOML, SI units; see cases/)")->required()->check(CLI::ExistingFile);
   sub->add_option("--out,-o", opts->out_dir, "output directory (default out/<case name>)");
-  sub->add_option("--solver", opts->solver, "override [run] solver: shooting | fem");
-  sub->add_option("--integrator", opts->integrator, "override [run] integrator: cvodes | odeint");
-  sub->add_option("--continuation", opts->continuation,
+  sub->add_option("--solver", opts->run.solver, "override [run] solver: shooting | fem");
+  sub->add_option("--integrator", opts->run.integrator, "override [run] integrator: cvodes | odeint");
+  sub->add_option("--continuation", opts->run.continuation,
                   "override [run] continuation: natural (pole-height steps) | arclength (pseudo-arclength "
                   "steps in (solution, z_cs), passing folds in z_cs; limit points in metadata.json)");
-  sub->add_option("--points", opts->points, "override [run] points (points on the contact branch)");
-  sub->add_option("--tolerance", opts->tolerance, "override [run] tolerance (relative, segment integration)");
-  sub->add_option("--segments", opts->segments, "override [run] segments (0 = automatic)");
-  sub->add_option("--elements", opts->elements, "number of FEM elements (solver fem; default 400)")
-      ->check(CLI::Range(4, 20000));
+  sub->add_option("--points", opts->run.points, "override [run] points (points on the contact branch, 2..100000)");
+  sub->add_option("--tolerance", opts->run.tolerance,
+                  "override [run] tolerance (relative, segment integration, (0, 1e-2])");
+  sub->add_option("--segments", opts->run.segments, "override [run] segments (0 = automatic, or 2..2000)");
+  sub->add_option("--elements", opts->run.elements,
+                  "number of FEM elements (solver fem; 4..20000, default 400; meshes too coarse for the "
+                  "bending length are refused)");
+  sub->add_option("--solve-timeout", opts->solve_timeout,
+                  "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
+                  "default 300)")
+      ->check(CLI::Range(0.0, 1e6));
   sub->add_flag("!--no-plot", opts->plot, "do not call validation/plot_curve.py");
-  sub->add_flag("--quiet,-q", opts->quiet, "print nothing but errors");
+  sub->add_flag("--quiet,-q", opts->quiet, "print nothing but errors and the reason a curve stopped");
   sub->add_flag("--verbose,-v", opts->verbose, "log every equilibrium solve of the path following to stderr");
   sub->callback([opts]() {
-    if (opts->elements > 0) opts->segments = opts->elements;
     const int rc = run_curve(*opts);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <climits>
+#include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -82,9 +85,10 @@ std::string shortest(double x) {
   return std::string(buffer, result.ptr);
 }
 
-/// A TOML value as a reader would write it: strings in double quotes, floats shortest.
+/// A TOML value as a reader would write it: strings in double quotes (control bytes as
+/// \xNN, so that no message echoes binary), floats shortest.
 std::string spelled(const toml::node& node) {
-  if (auto s = node.as_string()) return "\"" + s->get() + "\"";
+  if (auto s = node.as_string()) return "\"" + printable(s->get()) + "\"";
   if (auto i = node.as_integer()) return std::to_string(i->get());
   if (auto f = node.as_floating_point()) return shortest(f->get());
   if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
@@ -219,7 +223,12 @@ private:
   double quantity_of(const toml::node& n, Dimension d, const std::string& key) const {
     if (auto s = n.as_string()) return parse_quantity(s->get(), d, key);
     if (auto i = n.as_integer()) return static_cast<double>(i->get());
-    if (auto f = n.as_floating_point()) return f->get();
+    if (auto f = n.as_floating_point()) {
+      if (!std::isfinite(f->get())) // TOML's bare inf, -inf and nan
+        throw std::invalid_argument(key + " = " + spelled(n) + ": must be a finite number; " +
+                                    accepted_units(d));
+      return f->get();
+    }
     throw std::invalid_argument(key + " = " + spelled(n) + ": must be a number or a quoted " +
                                 "quantity, not " + type_name(n) + "; " + accepted_units(d));
   }
@@ -269,10 +278,20 @@ Section section(const toml::table& doc, std::string_view name, const std::string
 // ---------------------------------------------------------------------------------------
 // [case]
 
+/// A name that can be one folder under out/: letters, digits and . _ + -, not starting with a dot.
+bool is_folder_name(const std::string& name) {
+  if (name.empty() || name.size() > 200 || name.front() == '.') return false;
+  return std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '.' || ch == '_' || ch == '+' || ch == '-';
+  });
+}
+
 std::string read_name(const Section& s, const std::string& source) {
   const std::optional<std::string> name = s.text("name");
   if (!name) return std::filesystem::path(source).stem().string();
-  s.check("name", !name->empty(), "must not be empty");
+  s.check("name", is_folder_name(*name),
+          "must be a folder name (the default output is out/<name>): 1 to 200 letters, digits, "
+          "'.', '_', '+' or '-', not starting with '.'");
   return *name;
 }
 
@@ -312,6 +331,8 @@ std::pair<double, double> read_pair(const Section& s, std::string_view a, Dimens
   if (!vb) s.missing(b, s.assignments({a}) + " needs it; " + why);
   s.check(a, *va > 0, "must be > 0");
   s.check(b, *vb > 0, "must be > 0");
+  if (a == "youngs_modulus")
+    s.check(a, *va <= 1e13, "must be <= 1e13 Pa (ten times the stiffest known material)");
   return {*va, *vb};
 }
 
@@ -338,6 +359,27 @@ void read_moduli(const Section& s, ShellSpec& shell) {
   }
 }
 
+/// chi, kb and kb^ = kb / (chi R0^2) must be finite and > 0 in double precision: a
+/// thickness of 1e-300 m underflows eqn (10) to kb = 0.
+void check_scales(const Section& s, const ShellSpec& shell) {
+  const bool polymer = shell.youngs_modulus.has_value();
+  const double nu = shell.poisson_ratio;
+  const double chi = polymer ? *shell.youngs_modulus * *shell.thickness : *shell.area_dilatation_modulus;
+  const double kb = polymer ? *shell.youngs_modulus * std::pow(*shell.thickness, 3) / (12.0 * (1.0 - nu * nu))
+                            : *shell.bending_modulus;
+  const double kb_hat = kb / (chi * shell.radius * shell.radius);
+  const Keys keys = polymer ? Keys{"youngs_modulus", "thickness", "radius"}
+                            : Keys{"area_dilatation_modulus", "bending_modulus", "radius"};
+  const auto ok = [](double x) { return std::isfinite(x) && x >= 1e-250 && x <= 1e250; };
+  if (polymer && !ok(kb))
+    s.fail_keys(keys, "the bending modulus E h^3 / (12 (1 - nu^2)) = " + shortest(kb) +
+                          " N m (eqn 10) is outside 1e-250..1e250: not representable in double precision");
+  if (!ok(chi)) s.fail_keys(keys, "the stretching modulus chi = " + shortest(chi) + " N/m is outside 1e-250..1e250");
+  if (!ok(kb_hat))
+    s.fail_keys(keys, "kb^ = kb / (chi R0^2) = " + shortest(kb_hat) +
+                          " is outside 1e-250..1e250: the shell cannot be made dimensionless (eqn 9)");
+}
+
 ShellSpec read_shell(const Section& s) {
   ShellSpec shell;
   shell.radius = s.required_quantity("radius", Dimension::Length, "the shell radius R0");
@@ -351,6 +393,7 @@ ShellSpec read_shell(const Section& s) {
   shell.surface_tension =
       s.quantity("surface_tension", Dimension::Tension).value_or(shell.surface_tension);
   s.check("surface_tension", shell.surface_tension >= 0, "must be >= 0");
+  check_scales(s, shell);
   return shell;
 }
 
@@ -456,6 +499,9 @@ void read_potential(const Section& s, WallSpec& wall) {
   }
   if (wall.potential != PotentialKind::Hamaker)
     s.forbid("hamaker", "it is the parameter of potential = \"hamaker\"");
+  s.check("potential", wall.potential != PotentialKind::None,
+          "\"none\" exerts no force, so the wall would pass through the shell; give "
+          "\"attractive-repulsive\" (w0, delta_a) or \"hamaker\" (hamaker)");
   if (wall.potential == PotentialKind::Hamaker) read_hamaker(s, wall);
   if (wall.potential != PotentialKind::AttractiveRepulsive) return;
   wall.w0 = s.required_quantity("w0", Dimension::Tension, "the depth w0 of eqn (1)");
@@ -488,19 +534,15 @@ WallSpec read_substrate(const Section& s, const WallSpec& cantilever) {
 const Keys kRunKeys{"max_deformation", "max_force", "points",   "solver",
                     "integrator",      "tolerance", "segments", "snapshots", "continuation"};
 
-/// The integer at `key`, `fallback` when absent, checked against `ok`.
-int read_count(const Section& s, std::string_view key, int fallback, bool (*ok)(long long),
-               std::string_view rule) {
+/// A count as the file wrote it; out-of-int values are left to check_run() as the nearest bound.
+int read_int(const Section& s, std::string_view key, int fallback) {
   const long long n = s.integer(key).value_or(fallback);
-  s.check(key, ok(n), rule);
-  return static_cast<int>(n);
+  return static_cast<int>(std::clamp<long long>(n, INT_MIN, INT_MAX));
 }
 
 void read_numerics(const Section& s, RunSpec& run) {
   using model::SolverKind;
-  run.points = read_count(
-      s, "points", run.points, [](long long n) { return n >= 2 && n <= 100000; },
-      "must be in 2..100000");
+  run.points = read_int(s, "points", run.points);
   run.solver = s.choice("solver", {{"shooting", SolverKind::Shooting}, {"fem", SolverKind::Fem}},
                         run.solver);
   run.integrator = s.choice<std::string_view>(
@@ -510,10 +552,10 @@ void read_numerics(const Section& s, RunSpec& run) {
                                {"arclength", model::ContinuationKind::Arclength}},
                               run.continuation);
   run.tolerance = s.quantity("tolerance", Dimension::Dimensionless).value_or(run.tolerance);
-  s.check("tolerance", run.tolerance > 0 && run.tolerance <= 1e-2, "must be in (0, 1e-2]");
-  run.segments = read_count(
-      s, "segments", run.segments, [](long long n) { return n == 0 || (n >= 2 && n <= 2000); },
-      "must be 0 (automatic) or in 2..2000");
+  run.segments = read_int(s, "segments", run.segments);
+  check_run(run, [&](std::string_view key) {
+    return s.where(key) + " = " + (s.has(key) ? s.value(key) : std::string("(default)"));
+  });
 }
 
 RunSpec read_run(const Section& s) {
@@ -524,7 +566,9 @@ RunSpec read_run(const Section& s) {
   run.max_force = s.quantity("max_force", Dimension::Force);
   if (run.max_force) s.check("max_force", *run.max_force > 0, "must be > 0");
   read_numerics(s, run);
-  run.snapshots = s.quantities("snapshots", Dimension::Length).value_or(run.snapshots);
+  run.snapshots = s.quantities("snapshots", Dimension::Length)
+                      .value_or(std::vector<double>{0.25 * run.max_deformation, 0.5 * run.max_deformation,
+                                                    0.75 * run.max_deformation, run.max_deformation});
   for (double d : run.snapshots)
     s.check("snapshots", d >= 0 && d <= run.max_deformation,
             "every snapshot must be in [0, max_deformation]");
@@ -533,6 +577,16 @@ RunSpec read_run(const Section& s) {
 
 // ---------------------------------------------------------------------------------------
 
+/// Delta_C cannot reach the gap the walls leave at zero force, the diameter 2 R0, less the
+/// shell's own thickness when it has one (the wall would touch the substrate through it).
+void check_reach(const Section& run, const Case& c) {
+  const double h = c.shell.thickness.value_or(0.0);
+  const double gap = 2.0 * c.shell.radius - h;
+  run.check("max_deformation", c.run.max_deformation < gap,
+            "must be < " + std::string(h > 0 ? "2 radius - thickness = " : "2 radius = ") + shortest(gap) +
+                " m: the cantilever would reach the substrate (allowed: (0, " + shortest(gap) + ") m)");
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
   try {
     return toml::parse(text, std::string_view(source));
@@ -540,11 +594,39 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
     const toml::source_position at = e.source().begin;
     throw std::invalid_argument("case file " + source + ": line " + std::to_string(at.line) +
                                 ", column " + std::to_string(at.column) +
-                                ": not valid TOML: " + std::string(e.description()));
+                                ": not valid TOML: " + printable(e.description()));
   }
 }
 
 } // namespace
+
+std::string printable(std::string_view text) {
+  std::string out;
+  for (unsigned char ch : text) {
+    if (ch >= 0x20 && ch != 0x7f) {
+      out += static_cast<char>(ch);
+      continue;
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", ch);
+    out += hex;
+  }
+  return out;
+}
+
+void check_run(const model::RunSpec& run, const RunWhere& where) {
+  const auto require = [&](std::string_view key, bool ok, std::string_view rule) {
+    if (!ok) throw std::invalid_argument(where(key) + ": " + std::string(rule));
+  };
+  require("points", run.points >= 2 && run.points <= 100000, "must be in 2..100000");
+  require("tolerance", run.tolerance > 0 && run.tolerance <= 1e-2, "must be in (0, 1e-2]");
+  if (run.solver == model::SolverKind::Fem)
+    require("segments", run.segments == 0 || (run.segments >= 4 && run.segments <= 20000),
+            "must be 0 (the default 400) or in 4..20000 (FEM elements, solver fem)");
+  else
+    require("segments", run.segments == 0 || (run.segments >= 2 && run.segments <= 2000),
+            "must be 0 (automatic) or in 2..2000 (shooting segments)");
+}
 
 model::Case parse_case(std::string_view toml_text, const std::string& source_name) {
   const toml::table doc = parse_toml(toml_text, source_name);
@@ -562,6 +644,7 @@ model::Case parse_case(std::string_view toml_text, const std::string& source_nam
   c.cantilever = read_wall(cantilever, true);
   c.substrate = read_substrate(section(doc, "substrate", source_name, kWallKeys), c.cantilever);
   c.run = read_run(run);
+  check_reach(run, c);
   return c;
 }
 

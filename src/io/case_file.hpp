@@ -16,6 +16,7 @@
 // Quantities are numbers in SI or quoted strings with a unit, "2.1 um" (io/units.hpp).
 // Every key is checked: unknown sections and keys, wrong types, values out of range and
 // keys that do not apply (tip_radius on a flat wall) are errors, never silently ignored.
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -33,5 +34,16 @@ model::Case read_case(const std::string& path);
 /// offending value and what is allowed, e.g.
 /// `case file x.toml: [shell] radius = "-2 um": must be > 0`.
 model::Case parse_case(std::string_view toml_text, const std::string& source_name);
+
+/// Names a [run] value in a message: `case file x.toml: [run] points = 1` or `--points 1`.
+using RunWhere = std::function<std::string(std::string_view key)>;
+
+/// The rules of [run] points, tolerance and segments (the FEM's elements with solver fem), the
+/// one check for the case file and the command line's overrides. Throws std::invalid_argument
+/// `where(key) + ": " + rule` for the first value that breaks its rule.
+void check_run(const model::RunSpec& run, const RunWhere& where);
+
+/// `text` with control bytes written as \xNN, for messages that echo what a file holds.
+std::string printable(std::string_view text);
 
 } // namespace afm::io

@@ -1,9 +1,14 @@
 #include "io/results_writer.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -64,6 +69,12 @@ std::string format_row(const std::vector<double>& row) {
 
 } // namespace
 
+std::string finite_text(const std::string& text) {
+  static const std::regex nonfinite(R"((^|[^A-Za-z0-9_])[-+]?(nan|inf|infinity)(\([^)]*\))?(?![A-Za-z0-9_]))",
+                                    std::regex::icase);
+  return std::regex_replace(text, nonfinite, "$1non-finite");
+}
+
 const std::vector<std::string>& curve_columns() {
   static const std::vector<std::string> cols = {
       "z_cs_m", "delta_c_m", "force_N", "force_equator_N", "gas_pressure_Pa", "overpressure_Pa",
@@ -84,14 +95,21 @@ std::vector<double> curve_row(const model::Model& m, const path::CurvePoint& p) 
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
+  const std::string tmp = path + ".part-" + std::to_string(::getpid());
+  bool written = false;
   {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + path);
-    f << text;
-    if (!f) throw std::runtime_error("writing " + path + " failed");
+    std::ofstream f(tmp, std::ios::binary);
+    if (f) {
+      f << text;
+      f.flush();
+      written = static_cast<bool>(f);
+    }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+  if (!written || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  }
 }
 
 void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c) {
@@ -99,10 +117,14 @@ void write_curve_csv(const std::string& path, const model::Model& m, const path:
   const auto& cols = curve_columns();
   for (size_t i = 0; i < cols.size(); ++i) os << (i ? "," : "") << cols[i];
   os << "\n";
+  std::string previous;
   for (const auto& p : c.points) {
     const auto row = curve_row(m, p);
     check_finite(row, path);
-    os << format_row(row) << "\n";
+    std::string line = format_row(row);
+    if (line == previous) continue; // the same equilibrium recorded twice (the end of the curve)
+    os << line << "\n";
+    previous = std::move(line);
   }
   write_text_atomically(path, os.str());
 }
@@ -175,7 +197,7 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
   j["zero_force_z_cs_m"] = c.z_cs_zero * L;
   j["points"] = c.points.size();
   j["status"] = c.complete ? "complete" : "stopped";
-  j["reason"] = c.reason;
+  j["reason"] = finite_text(c.reason);
   j["solver"] = {{"name", info.solver}, {"settings", info.solver_settings},
                  {"solves", c.solves}, {"failed_solves", c.failed_solves}, {"seconds", info.seconds}};
   return j;

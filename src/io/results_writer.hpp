@@ -27,6 +27,12 @@ void write_curve_csv(const std::string& path, const model::Model& m, const path:
 void write_profile_csv(const std::string& path, const model::Model& m, const path::Profile& p);
 nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path::ForceCurve& c,
                         const RunInfo& info);
+/// Writes `text` to `path` through a temporary sibling renamed into place; on failure removes
+/// the temporary and throws std::runtime_error.
 void write_text_atomically(const std::string& path, const std::string& text);
+
+/// `text` with every spelled non-finite number ("nan", "-nan", "inf") replaced by "non-finite",
+/// for reasons and messages that quote a solver's numbers.
+std::string finite_text(const std::string& text);
 
 } // namespace afm::io
