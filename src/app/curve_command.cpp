@@ -16,6 +16,7 @@
 #include "app/run_plot.hpp"
 #include "app/solver_factory.hpp"
 #include "app/watchdog.hpp"
+#include "io/asymptotes_writer.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
 #include "model/model.hpp"
@@ -70,7 +71,7 @@ void print_summary(const std::string& dir, const model::Model& m, const path::Fo
   if (curve.curvature_sign_change.found)
     std::printf("  pole curvature changes sign at Delta_C = %.1f nm (not a buckling point)\n",
                 curve.curvature_sign_change.delta_c * L * 1e9);
-  std::printf("  wrote %s/curve.csv, metadata.json, shapes/ (%zu)\n", dir.c_str(), shapes);
+  std::printf("  wrote %s/curve.csv, asymptotes.csv, metadata.json, shapes/ (%zu)\n", dir.c_str(), shapes);
 }
 
 /// Draws the staged run; a failed plot is said on stderr and leaves the exit code alone.
@@ -134,10 +135,12 @@ int run_curve(CurveOptions o) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   io::write_curve_csv(folder.path("curve.csv"), m, curve);
+  io::write_asymptotes_csv(folder.path("asymptotes.csv"), m, curve);
   for (const auto& [d, prof] : profiles)
     io::write_profile_csv(folder.path("shapes/shape_" + nm_label(d * L) + ".csv"), m, prof);
   io::RunInfo info{solver->name(), settings, secs};
   nlohmann::json meta = io::metadata(c, m, curve, info);
+  meta["asymptotes"] = io::asymptotes_metadata(m);
   io::write_text_atomically(folder.path("metadata.json"), meta.dump(2) + "\n");
 
   if (!o.quiet) print_summary(folder.dir(), m, curve, secs, profiles.size());
