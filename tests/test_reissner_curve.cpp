@@ -12,6 +12,7 @@
 // lie below it, by the flattening correction (between 0.85 and 1).
 #include <gtest/gtest.h>
 #include <cstdio>
+#include "model/asymptotes.hpp"
 #include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 struct Ratios { double window, extrapolated; };
 
 Ratios reissner_ratio(double kb_hat) {
-  const double h = std::sqrt(kb_hat * 12.0 * (1.0 - 0.25)); // h / R0, eqn (10), nu = 0.5
+  const double h = model::asymptotes::thickness_from_kb_hat(kb_hat, 0.5); // h / R0 of reissner_shell
   model::Case c = testcases::reissner_shell(kb_hat, 1e-8, h / 300.0);
   c.run.max_deformation = 2.0 * 0.1 * h * c.shell.radius;   // Delta up to 0.1 h
   auto t = testcases::trace(c, 40);
@@ -31,7 +32,8 @@ Ratios reissner_ratio(double kb_hat) {
   const double k2 = testcases::slope_per_pole(t->curve, 0.05 * h, 0.1 * h, &n2);
   EXPECT_GE(n1, 6);
   EXPECT_GE(n2, 6);
-  const double r1 = k1 / (8.0 * std::sqrt(kb_hat)), r2 = k2 / (8.0 * std::sqrt(kb_hat));
+  const double k13 = model::asymptotes::reissner_13a(kb_hat, 1.0); // dF^/dDelta^ of eqn (13a)
+  const double r1 = k1 / k13, r2 = k2 / k13;
   return {r1, (std::sqrt(2.0) * r1 - r2) / (std::sqrt(2.0) - 1.0)};
 }
 } // namespace

@@ -3,13 +3,12 @@
 (Reissner eqn 13b, pressure-dominated eqn 17b, and for a shell with a thickness Pogorelov eqn 14
 and the buckling point of eqn 15), afmshell's buckling point, and the shapes.
 
-Usage: plot_curve.py DIR      (reads DIR/curve.csv, DIR/metadata.json, DIR/shapes/*.csv)
+Usage: plot_curve.py DIR      (reads DIR/curve.csv, DIR/asymptotes.csv, DIR/metadata.json, DIR/shapes/*.csv)
 Writes DIR/curve.png and, when shapes exist, DIR/shapes.png.
 """
 import csv
 import glob
 import json
-import math
 import os
 import sys
 
@@ -32,22 +31,25 @@ def main(d):
         print("plot_curve: no points in", d)
         return 1
     shell = meta["case"]["shell"]
-    chi, kb, R0 = shell["area_dilatation_modulus_N_per_m"], shell["bending_modulus_N_m"], shell["radius_m"]
     dc = [x * 1e9 for x in c["delta_c_m"]]
     F = [x * 1e9 for x in c["force_N"]]
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     ax.plot(dc, F, "k-", lw=2, label="afmshell (%s)" % meta["solver"]["name"])
-    reissner = [4.0 * math.sqrt(chi * kb) / R0 * x * 1e-9 * 1e9 for x in dc]  # eqn (13b)
-    ax.plot(dc, reissner, "b--", lw=1, label="Reissner, eqn (13b)")
-    eq17 = [(8 * math.sqrt(chi * kb) * (x * 0.5e-9) / R0 + 4 * math.pi * chi * R0 * (x * 0.5e-9 / R0) ** 3) * 1e9
-            for x in dc]  # eqn (17b), Delta = Delta_C / 2
-    ax.plot(dc, eq17, "g:", lw=1.5, label="Reissner + cubic, eqn (17b)")
+    # the laws at the curve's points, evaluated by afmshell (src/model/asymptotes.cpp)
+    apath = os.path.join(d, "asymptotes.csv")
+    a = read_csv(apath) if os.path.exists(apath) else {}
+    if a:
+        ad = [x * 1e9 for x in a["delta_c_m"]]
+        ax.plot(ad, [x * 1e9 for x in a["reissner_13b_N"]], "b--", lw=1, label="Reissner, eqn (13b)")
+        ax.plot(ad, [x * 1e9 for x in a["reissner_cubic_17b_N"]], "g:", lw=1.5, label="Reissner + cubic, eqn (17b)")
+    else:
+        print("plot_curve: no asymptotes.csv in", d, "(an older afmshell): asymptotes not drawn")
     h = shell.get("thickness_m") or 0.0
-    if h > 0:  # eqn (14), Pogorelov, and eqn (15), buckling at Delta = 2.5 h (Delta_C = 5 h)
-        ax.plot(dc, [22.6 * math.sqrt(x * 0.5e-9 / h) * kb / R0 * 1e9 for x in dc], "r--", lw=1,
-                label="Pogorelov, eqn (14)")
-        if 5 * h * 1e9 <= max(dc):
-            ax.axvline(5 * h * 1e9, color="r", ls=":", lw=0.8, label=r"eqn (15): $\Delta = 2.5\,h$")
+    if h > 0 and a:  # eqn (14), Pogorelov, and eqn (15), buckling at Delta = 2.5 h (Delta_C = 5 h)
+        ax.plot(ad, [x * 1e9 for x in a["pogorelov_14_N"]], "r--", lw=1, label="Pogorelov, eqn (14)")
+        dc15 = meta["asymptotes"]["buckling_delta_c_15_m"] * 1e9
+        if dc15 <= max(dc):
+            ax.axvline(dc15, color="r", ls=":", lw=0.8, label=r"eqn (15): $\Delta = 2.5\,h$")
     b = meta.get("buckling")
     if b:
         ax.plot([b["delta_c_m"] * 1e9], [b["force_N"] * 1e9], "ro", label="buckling")

@@ -433,7 +433,8 @@ class PairComparison:
             self.other, self.source)
         claim2 = "force below %s at large deformation, %s: 'underestimating the force required to generate " \
                  "larger deformations'" % (self.other, self.source)
-        same = "equal slopes (E h^2 ratio %.3f, eqn 13a)" % (r.eh2 / o.eh2) if (o and r.meta and o.meta) else \
+        same = "equal slopes (eqn 13a's slope ratio %.3f)" % (r.reissner_force(1.0) / o.reissner_force(1.0)) \
+            if (o and r.meta and o.meta) else \
             "equal slopes"
         if o is None or not (r.has_curve and o.has_curve):
             why = r.why_not() if not r.has_curve else (o.why_not() if o else "%s not run" % self.other)
@@ -956,6 +957,9 @@ class Result:
         curve_path = os.path.join(out_dir, "curve.csv")
         self.raw = read_table(curve_path) if self.meta and os.path.exists(curve_path) else {}
         self.mono = monotone(self.raw) if self.raw else {}
+        # the analytic laws at the curve's points, evaluated by afmshell (src/model/asymptotes.cpp)
+        asym_path = os.path.join(out_dir, "asymptotes.csv")
+        self.asym = monotone(read_table(asym_path)) if self.raw and os.path.exists(asym_path) else {}
         self.has_curve = bool(self.mono) and len(self.mono["delta_c_m"]) >= 5
         self.shapes = self._read_shapes(out_dir) if self.has_curve else []
         # afmshell's buckling point (metadata.json); the claims never detect buckling themselves
@@ -982,10 +986,6 @@ class Result:
     @property
     def thickness(self):
         return self.shell.get("thickness_m") or 0.0
-
-    @property
-    def eh2(self):
-        return self.shell["youngs_modulus_Pa"] * self.thickness ** 2
 
     @property
     def max_deformation(self):
@@ -1019,26 +1019,36 @@ class Result:
     def delta_over_h(self, delta_c):
         return "%.2f" % (delta_c / 2 / self.thickness) if self.thickness else "n/a"
 
-    # --- asymptotes (Delta = Delta_C / 2 per pole) ------------------------------------------
+    # --- asymptotes (Delta = Delta_C / 2 per pole), as afmshell evaluates them ----------------
+    @property
+    def laws(self):
+        """metadata.json "asymptotes": the numbers of eqns (10), (13b), (15) that do not depend on Delta_C."""
+        if "asymptotes" not in self.meta:
+            raise RuntimeError("%s: metadata.json has no \"asymptotes\" (an older afmshell); rebuild and rerun"
+                               % self.name)
+        return self.meta["asymptotes"]
+
+    def law_at(self, column, dc):
+        """A column of asymptotes.csv (one row per curve point) at dc, linear between the points."""
+        if not self.asym:
+            raise RuntimeError("%s: no asymptotes.csv (an older afmshell); rebuild and rerun" % self.name)
+        return np.interp(dc, self.asym["delta_c_m"], self.asym[column])
+
     def reissner_force(self, dc):
-        """Eqn (13b): F = 8 sqrt(chi kb) Delta_C / D0."""
-        return 4.0 * math.sqrt(self.chi * self.kb) / self.radius * dc
+        """Eqn (13b): F = 8 sqrt(chi kb) Delta_C / D0, afmshell's slope times Delta_C."""
+        return self.laws["reissner_slope_13b_N_per_m"] * dc
 
     def cubic_force(self, dc):
         """Eqn (16b): F = 4 pi chi R0 (Delta / R0)^3."""
-        return 4.0 * math.pi * self.chi * self.radius * (dc / 2 / self.radius) ** 3
+        return self.law_at("cubic_16b_N", dc)
 
     def cubic_force_gas(self, dc):
         """Eqn (16a): F = 3 pi P0 Delta^3 / R0 (1 - 1 / (4 chi / (3 R0 P0) + 1))."""
-        p0 = self.meta["case"]["fluid"]["ambient_pressure_Pa"] + 2 * self.shell["surface_tension_N_per_m"] / self.radius
-        if p0 <= 0:
-            return np.zeros_like(dc)
-        x = 4 * self.chi / (3 * self.radius * p0)
-        return 3 * math.pi * p0 * (dc / 2) ** 3 / self.radius * (1 - 1 / (x + 1))
+        return self.law_at("cubic_16a_N", dc)
 
     def pogorelov_force(self, dc):
-        """Eqn (14): F = 22.6 (Delta / h)^(1/2) kb / R0 (needs the thickness h)."""
-        return 22.6 * np.sqrt(np.maximum(dc, 0) / 2 / self.thickness) * self.kb / self.radius
+        """Eqn (14): F = 12 sqrt(3.56) (Delta / h)^(1/2) kb / R0 (h of eqn 10)."""
+        return self.law_at("pogorelov_14_N", dc)
 
     # --- curve readings -------------------------------------------------------------------
     def force_at(self, dc):
@@ -1092,9 +1102,8 @@ class Result:
 
         The linear range ends at the buckling point, at the end of the curve, or where the cubic term
         (16b) reaches 10% of the Reissner term (13b), whichever comes first."""
-        kb_hat = self.kb / (self.chi * self.radius ** 2)
-        x10 = math.sqrt(0.2 * math.sqrt(kb_hat) / math.pi)  # Delta / R0 where 16b = 0.1 x 13b
-        end = min(self.buckling["delta_c"] if self.buckling else math.inf, 2 * self.radius * x10, self.reached)
+        end = min(self.buckling["delta_c"] if self.buckling else math.inf, self.laws["reissner_end_delta_c_m"],
+                  self.reached)
         d, f = self.mono["delta_c_m"], self.mono["force_N"]
         w = (d >= 0.2 * end) & (d <= 0.6 * end)
         if w.sum() < 3:
@@ -1260,8 +1269,9 @@ def plot_force(ax, r):
                 label="(17a), gas with $P_0$")
     if r.thickness:
         ax.plot(grid / xs, r.pogorelov_force(grid) / ys, "r--", lw=1, label="Pogorelov (14)")
-        if 5 * r.thickness <= d.max():  # eqn (15): buckling at Delta = 2.5 h, i.e. Delta_C = 5 h
-            ax.axvline(5 * r.thickness / xs, color="r", lw=0.8, ls=":", label=r"(15): $\Delta = 2.5\,h$")
+        dc15 = r.laws["buckling_delta_c_15_m"]  # eqn (15): buckling at Delta = 2.5 h, i.e. Delta_C = 5 h
+        if dc15 <= d.max():
+            ax.axvline(dc15 / xs, color="r", lw=0.8, ls=":", label=r"(15): $\Delta = 2.5\,h$")
     if r.buckling:
         ax.plot([r.buckling["delta_c"] / xs], [r.buckling["force"] / ys], "ro", label="buckling (afmshell)")
     ring = r.meta.get("first_ring_contact")

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 #include "io/case_file.hpp"
+#include "model/asymptotes.hpp"
 #include "model/case.hpp"
 #include "model/model.hpp"
 #include "path/equilibrium_solver.hpp"
@@ -32,7 +33,7 @@ inline model::Case reissner_shell(double kb_hat, double W0_hat = 1e-6, double dA
   model::Case c;
   c.name = "reissner";
   const double R0 = 5e-6, nu = 0.5;
-  const double h = R0 * std::sqrt(kb_hat * 12.0 * (1.0 - nu * nu));
+  const double h = R0 * model::asymptotes::thickness_from_kb_hat(kb_hat, nu);
   const double E = 1e8;
   c.shell.radius = R0;
   c.shell.law = model::LawKind::NeoHookean;
