@@ -83,6 +83,18 @@ TEST(ImportCli, GivenContactPoint) {
   EXPECT_NEAR(j["contact"]["contact_height_m"].get<double>(), 1.61e-6, 1e-15);
 }
 
+TEST(ImportCli, MeasuredHeightOnRequest) {
+  const std::string d = scratch();
+  const std::string in = d + "/measured.tab", out = d + "/out_measured";
+  afm::testdata::write(in, afm::testdata::tab_text(kTruth, kCurve));
+  std::string log;
+  ASSERT_EQ(run_afmshell("import " + in + " --out " + out + " --case " + repo("cases/tabletennis_fig6.toml") +
+                             " --height measured", d, log), 0) << log;
+  const auto j = nlohmann::json::parse(slurp(out + "/import.json"));
+  EXPECT_EQ(j["contact"]["height_column"], "height_measured_m");
+  EXPECT_NEAR(j["contact"]["contact_height_m"].get<double>(), kTruth.contact_height + 5e-6, 5e-9) << "measured = piezo + 5 um";
+}
+
 TEST(ImportCli, BadInputExitsTwoAndWritesNothing) {
   const std::string d = scratch();
   const std::string in = d + "/volts.csv";

@@ -10,6 +10,7 @@
 
 #include "analysis/contact_point.hpp"
 #include "io/force_curve.hpp"
+#include "io/import_text.hpp"
 #include "problems/cli.hpp"
 #include "test_import_synthetic.hpp"
 
@@ -97,6 +98,35 @@ TEST(ImportFormats, JpkForceZipWithSharedDataAndEncoders) {
   }
   EXPECT_LT(worst, 0.5 * 10.0 / 32768 * kTruth.k * kTruth.sensitivity * 1.01) << "16-bit quantisation";
   EXPECT_NEAR(c.time[kTruth.approach], kTruth.dt * kTruth.approach, 1e-12);
+  expect_recovered(c);
+}
+
+TEST(ImportFormats, JpkForceOlderLayoutWithDirectChannelKeys) {
+  // Older files carry every channel key in the segment header, no shared-data.
+  auto e = afm::testdata::jpk_entries(kTruth, kCurve);
+  std::string direct;
+  for (const auto& x : e)
+    if (x.name == "shared-data/header.properties")
+      for (const auto line : afm::io::detail::split(x.data, '\n')) {
+        std::string l(line);
+        if (l.rfind("lcd-info.0.encoder.", 0) == 0) direct += "channel.vDeflection.data." + l.substr(11) + "\n";
+        else if (l.rfind("lcd-info.0.conversion-set.", 0) == 0) direct += "channel.vDeflection." + l.substr(11) + "\n";
+      }
+  std::vector<afm::testdata::ZipEntry> old;
+  for (auto x : e) {
+    if (x.name == "shared-data/header.properties") continue;
+    if (x.name.ends_with("segment-header.properties")) {
+      const std::string lcd = "channel.vDeflection.lcd-info.*=0\n";
+      x.data.erase(x.data.find(lcd), lcd.size());
+      x.data += direct;
+    }
+    old.push_back(x);
+  }
+  const fs::path p = scratch() / "old.jpk-force";
+  afm::testdata::write_zip(p, old);
+  const auto c = afm::io::read_force_file(p, {});
+  EXPECT_NEAR(*c.sensitivity, kTruth.sensitivity, 1e-20);
+  EXPECT_NEAR(c.force[400], kCurve.force[400], 0.5 * 10.0 / 32768 * kTruth.k * kTruth.sensitivity * 1.01);
   expect_recovered(c);
 }
 
@@ -214,6 +244,24 @@ TEST(ImportFormats, NtmdtDecimalCommas) {
   EXPECT_NEAR(c.height_measured[0], kTruth.h_start, 1e-12);
   EXPECT_NEAR(c.force[250], kCurve.force[250], 1e-7 * std::abs(kCurve.force[250]) + 1e-16);
   expect_recovered(c);
+}
+
+TEST(ImportFormats, NtmdtConstantPaddingIsCut) {
+  // Nova pads the contact end of a DFL column with a repeated value (saturation, export).
+  const double sens = 3e-2;
+  std::string text = afm::testdata::ntmdt_text(kTruth, kCurve, sens);
+  const std::string line0 = text.substr(0, text.find('\n'));
+  const auto first = afm::io::detail::split(line0, '\t');
+  std::string pad;
+  for (int i = 0; i < 20; ++i) pad += "-999" + std::to_string(i) + "\t" + std::string(first[1]) + "\t" + std::string(first[2]) + "\n";
+  const fs::path p = scratch() / "padded.txt";
+  afm::testdata::write(p, pad + text);
+  afm::io::ImportOptions o;
+  o.sensitivity = sens;
+  o.spring_constant = kTruth.k;
+  const auto c = afm::io::read_force_file(p, o);
+  EXPECT_EQ(c.segments[0].points, kTruth.approach) << "the run of equal values cut to its last row, the first real one";
+  EXPECT_NEAR(c.height_measured[kTruth.approach - 1], kTruth.h_end, 1e-12);
 }
 
 TEST(ImportFormats, PlainCsvUnitsInHeader) {

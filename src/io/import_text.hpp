@@ -25,8 +25,10 @@ TextFile read_text_file(const std::filesystem::path& path);
 
 std::string_view trim(std::string_view s);
 std::vector<std::string_view> split(std::string_view s, char sep);
+std::vector<std::string_view> split(std::string&&, char) = delete; ///< the views would dangle
 /// Split at runs of spaces and tabs.
 std::vector<std::string_view> split_ws(std::string_view s);
+std::vector<std::string_view> split_ws(std::string&&) = delete;
 bool starts_with_ci(std::string_view s, std::string_view prefix);
 std::string lower(std::string_view s);
 
