@@ -19,6 +19,7 @@
 #include <string>
 
 #include "io/case_file.hpp"
+#include "model/asymptotes.hpp"
 #include "path/wall_homotopy.hpp"
 #include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
@@ -57,7 +58,7 @@ TEST(CapsuleCurve, ForceAtTwentyPercentFollowsTheCubicLaw) {
   ASSERT_TRUE(t.curve.complete) << t.curve.reason;
   const auto& end = t.curve.points.back();
   const double delta = 0.5 * end.delta_c; // per pole, as in eqn (16b)
-  const double f16b = 4.0 * M_PI * delta * delta * delta; // dimensionless: F / (chi R0)
+  const double f16b = model::asymptotes::cubic_16b(delta); // dimensionless: F / (chi R0)
   const double ratio = end.obs.force / f16b;
   // local exponent d ln F / d ln Delta over the last quarter of the curve
   const auto& q = t.curve.points[t.curve.points.size() * 3 / 4];

@@ -3,6 +3,7 @@
 // the departure up to Delta/R0 = 0.2 is printed (docs/validation-tables.md).
 #include <gtest/gtest.h>
 #include <cstdio>
+#include "model/asymptotes.hpp"
 #include "problems/cases.hpp"
 #include "problems/run_curve.hpp"
 
@@ -20,7 +21,7 @@ TEST(PressureCurve, ConstantVolumeFollowsEqn17) {
   for (double d : {0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2}) {
     const double F = d < 0.2 ? testcases::force_at(curve, 2.0 * d) : curve.points.back().obs.force;
     if (std::isnan(F)) continue;
-    const double F17 = 8.0 * std::sqrt(kb) * d + 4.0 * M_PI * d * d * d;
+    const double F17 = model::asymptotes::reissner_cubic_17b(kb, d);
     std::printf("Delta/R0 = %5.3f: F^ = %.4e, eqn (17b) %.4e, ratio %.3f\n", d, F, F17, F / F17);
     if (d <= 0.05) EXPECT_NEAR(F / F17, 1.0, 0.10) << "Delta/R0 = " << d;
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <cstdio>
 #include "io/case_file.hpp"
+#include "model/asymptotes.hpp"
 #include "problems/run_curve.hpp"
 
 using namespace afm;
@@ -20,7 +21,7 @@ TEST(TableTennisCurve, BucklesNearDeltaOverH243) {
   EXPECT_NEAR(d_over_h, 2.43, 0.25);
   // Reissner on the early branch: R0 F / (E h^3) = 4 / sqrt(3 (1 - nu^2)) Delta/h, eqn (13a)
   const double k = testcases::slope_per_pole(t->curve, 0.2 * h, 0.6 * h);
-  const double reissner = 8.0 * std::sqrt(t->model.bending.kb);
+  const double reissner = model::asymptotes::reissner_13a(t->model.bending.kb, 1.0); // dF^/dDelta^
   std::printf("table tennis: initial slope / eqn (13) = %.3f\n", k / reissner);
   EXPECT_NEAR(k / reissner, 1.0, 0.1);
 }

@@ -9,17 +9,19 @@
 #include <cmath>
 #include <cstdio>
 #include "analysis/slope_fit.hpp"
+#include "model/asymptotes.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
 #include "shooting/multiple_shooting.hpp"
 
 using namespace afm;
+namespace as = afm::model::asymptotes;
 
 namespace {
 model::Case shell(double kb_hat, double W0_hat, double dA_hat) {
   model::Case c;
   const double R0 = 5e-6, nu = 0.5, E = 1e8;
-  const double h = R0 * std::sqrt(kb_hat * 12.0 * (1.0 - nu * nu));
+  const double h = R0 * as::thickness_from_kb_hat(kb_hat, nu);
   c.shell.radius = R0;
   c.shell.youngs_modulus = E;
   c.shell.thickness = h;
@@ -32,7 +34,7 @@ model::Case shell(double kb_hat, double W0_hat, double dA_hat) {
 }
 
 void row(double kb, double W0, double dA_over_h, double dA_abs) {
-  const double h = std::sqrt(kb * 9.0);
+  const double h = as::thickness_from_kb_hat(kb, 0.5); // h / R0 of shell()
   const double dA = dA_abs > 0 ? dA_abs : dA_over_h * h;
   const model::Case c = shell(kb, W0, dA);
   const model::Model m = model::make_model(c);
@@ -44,7 +46,7 @@ void row(double kb, double W0, double dA_over_h, double dA_abs) {
   ps.max_deformation = 0.2 * h;
   ps.points = 40;
   const path::ForceCurve curve = path::trace_curve(solver, m, ps);
-  const double k = 8.0 * std::sqrt(kb);
+  const double k = as::reissner_13a(kb, 1.0); // dF^/dDelta^ of eqn (13a)
   const double r1 = analysis::slope_per_pole(curve, 0.025 * h, 0.05 * h) / k, r2 = analysis::slope_per_pole(curve, 0.05 * h, 0.1 * h) / k;
   const double r0 = (std::sqrt(2.0) * r1 - r2) / (std::sqrt(2.0) - 1.0);
   std::printf("| %.0e | %.3g | %.2g | %.3g | %.4f | %.4f | %.4f | %s |\n", kb, h, W0, dA, r2, r1, r0,
@@ -57,6 +59,6 @@ int main() {
   std::printf("| kb^ | h/R0 | W0^ | deltaA/R0 | slope ratio, Delta in [0.05, 0.1] h | [0.025, 0.05] h | extrapolated to 0 | note |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (double kb : {1e-6, 1e-5, 1e-4, 1e-3, 1e-2})
-    row(kb, 0.3 * std::sqrt(9.0 * kb) / 300.0 * std::sqrt(kb), 1.0 / 300.0, 0.0);
+    row(kb, 0.3 * as::thickness_from_kb_hat(kb, 0.5) / 300.0 * std::sqrt(kb), 1.0 / 300.0, 0.0);
   for (double kb : {1e-6, 1e-5, 1e-4, 1e-3, 1e-2}) row(kb, 1e-4, 0.0, 1e-2);
 }
