@@ -202,4 +202,15 @@ TEST(ImportErrors, NoContactInApproach) {
   }
 }
 
+TEST(ImportErrors, FlippedForceSign) {
+  std::vector<double> h(kCurve.height.begin(), kCurve.height.begin() + kTruth.approach), f;
+  for (std::size_t i = 0; i < kTruth.approach; ++i) f.push_back(-kCurve.force[i]);
+  try {
+    afm::analysis::baseline_and_contact(h, f, kTruth.k, {});
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sign flipped"), std::string::npos) << e.what();
+  }
+}
+
 } // namespace

@@ -104,10 +104,13 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
     std::vector<double> res(n);
     for (std::size_t i = 0; i < n; ++i) res[i] = f[i] - first.at(x[i]);
     const std::size_t imax = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
-    if (res[imax] < 8 * first.rms || imax < n0)
+    if (res[imax] < 8 * first.rms || imax < n0) {
+      const bool falls = *std::min_element(res.begin(), res.end()) < -8 * first.rms;
       throw std::invalid_argument("no contact found in the approach: the force rises " + std::to_string(res[imax] * Fs) +
-                                  " N above the first fifth's baseline (noise " + std::to_string(first.rms * Fs) +
-                                  " N); give the contact point with --contact-point");
+                                  " N above the first fifth's baseline (noise " + std::to_string(first.rms * Fs) + " N)" +
+                                  (falls ? "; it falls instead, is the deflection's sign flipped?" : "") +
+                                  "; give the contact point with --contact-point");
+    }
     std::size_t we = imax;
     for (double frac : {o.fit_fraction, 0.6, 1.0}) {
       we = imax;
