@@ -219,3 +219,10 @@ TEST(HardeningCli, EmptySnapshotsWriteNoShapes) {
   ASSERT_EQ(run("curve " + write_case("nosnap", body) + " --no-plot --out " + out_dir, out), 0) << out;
   EXPECT_TRUE(fs::is_empty(out_dir + "/shapes"));
 }
+
+TEST(HardeningCli, CrosscheckRefusesACoarseMeshBeforeTracingAnything) {
+  std::string out;
+  EXPECT_EQ(run("crosscheck " + good() + " --elements 4 --out " + dir() + "/xc4", out), 2) << out;
+  EXPECT_NE(out.find("--elements 4"), std::string::npos) << out;
+  EXPECT_EQ(out.find("shooting ("), std::string::npos) << "traced before refusing:\n" << out;
+}

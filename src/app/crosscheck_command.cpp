@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "app/mesh_check.hpp"
 #include "app/run_overrides.hpp"
+#include "app/watchdog.hpp"
 #include "app/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
@@ -24,6 +25,7 @@ struct CrosscheckOptions {
   std::string case_path, out_dir, against, solver;
   std::string elements, points; ///< as typed (checked by io::check_run); empty: the case's
   double tolerance = 5e-3;
+  double solve_timeout = 300; ///< seconds without a finished solve before the run ends (0: none)
 };
 
 /// A solver outcome (no contact, nothing to compare): exit code 3, not bad input.
@@ -37,18 +39,22 @@ struct Traced {
   std::string name;
 };
 
-Traced trace(const model::Case& c, const model::Model& m) {
+Traced trace(const model::Case& c, const model::Model& m, double solve_timeout) {
   Traced t;
   nlohmann::json settings;
   t.solver = make_solver(m, c, settings);
   t.name = t.solver->name();
-  const std::string note = check_fem_mesh(*t.solver, m, "FEM with [run] segments = " + std::to_string(c.run.segments));
-  if (!note.empty()) std::fprintf(stderr, "afmshell crosscheck: %s\n", note.c_str());
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / m.scales.length;
   if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
   ps.points = c.run.points;
   ps.solver_for = homotopy_solvers(c);
+  Watchdog watchdog(solve_timeout, [solve_timeout] {
+    std::fprintf(stderr, "\nafmshell crosscheck: stopped: no equilibrium solve finished within %g s (--solve-timeout)\n",
+                 solve_timeout);
+  });
+  ps.progress = [&](double, const path::Observables&) { watchdog.beat(); };
+  ps.log = [&](const std::string&) { watchdog.beat(); };
   t.curve = path::trace_curve(*t.solver, m, ps);
   const double end = t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * m.scales.length;
   std::printf("  %-8s (%d unknowns): %s, %zu points up to Delta_C = %.1f nm%s%s\n", t.name.c_str(),
@@ -70,6 +76,20 @@ void print_solve_notes(const analysis::SampledCurve& s) {
     else
       std::printf("  note: %s at Delta_C = %.2f nm solved %s\n", s.label.c_str(), s.delta_c[i] * 1e9, s.how[i].c_str());
   }
+}
+
+/// How messages about the FEM mesh name where its element count came from.
+std::string mesh_option(const CrosscheckOptions& o, const model::Case& c) {
+  if (!o.elements.empty()) return "--elements " + o.elements;
+  return "FEM elements ([run] segments = " + std::to_string(c.run.segments) + ", 0 = 400)";
+}
+
+/// Refuses (or warns about) an FEM mesh too coarse before any curve is traced.
+void check_mesh(const model::Model& m, const model::Case& c, const std::string& option) {
+  if (c.run.solver != model::SolverKind::Fem) return;
+  nlohmann::json ignored;
+  const std::string note = check_fem_mesh(*make_solver(m, c, ignored), m, option);
+  if (!note.empty()) std::fprintf(stderr, "afmshell crosscheck: %s\n", note.c_str());
 }
 
 double curve_end(const Traced& t, const model::Model& m) {
@@ -94,7 +114,8 @@ int run_crosscheck(CrosscheckOptions o) {
     cs.run.solver = model::SolverKind::Shooting;
     if (c.run.solver != model::SolverKind::Fem) cf.run.segments = 0; // [run] segments are shooting segments
     apply_overrides(cf, RunOverrides{.solver = "fem", .elements = o.elements});
-    Traced a = trace(cs, m), b = trace(cf, m);
+    check_mesh(m, cf, mesh_option(o, cf));
+    Traced a = trace(cs, m, o.solve_timeout), b = trace(cf, m, o.solve_timeout);
     const double end = std::min(curve_end(a, m), curve_end(b, m));
     if (end <= 0) throw Stopped("no common contact branch to compare (a curve did not get into contact)");
     const int n = std::max(2, c.run.points);
@@ -118,7 +139,8 @@ int run_crosscheck(CrosscheckOptions o) {
                                     .elements = c.run.solver == model::SolverKind::Fem || o.solver == "fem" ? o.elements : ""});
     std::printf("afmshell crosscheck: %s against %s (%zu points read)\n", c.name.c_str(), o.against.c_str(),
                 external->delta_c.size());
-    Traced a = trace(c, m);
+    check_mesh(m, c, mesh_option(o, c));
+    Traced a = trace(c, m, o.solve_timeout);
     const double end = curve_end(a, m);
     const int dropped = analysis::restrict_range(*external, 0.0, end * (1 + 1e-9));
     if (dropped > 0)
@@ -165,6 +187,10 @@ void add_crosscheck_command(CLI::App& app) {
                   "CSV with a deformation and a force column, units in the header (delta_c_m,force_N; "
                   "Deformation (nm),Force (nN))")->check(CLI::ExistingFile);
   sub->add_option("--solver", opts->solver, "afmshell solver for --against: shooting (default) | fem");
+  sub->add_option("--solve-timeout", opts->solve_timeout,
+                  "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
+                  "default 300)")
+      ->check(CLI::Range(0.0, 1e6));
   sub->callback([opts]() {
     int rc = 0;
     try {

@@ -92,8 +92,9 @@ int run_curve(CurveOptions o) {
   nlohmann::json settings;
   auto solver = make_solver(m, c, settings);
   const std::string mesh_note =
-      check_fem_mesh(*solver, m, o.run.elements.empty() ? "[run] segments = " + std::to_string(c.run.segments)
-                                                        : "--elements " + o.run.elements);
+      check_fem_mesh(*solver, m,
+                     o.run.elements.empty() ? "FEM elements ([run] segments = " + std::to_string(c.run.segments) + ", 0 = 400)"
+                                            : "--elements " + o.run.elements);
   if (!mesh_note.empty()) std::fprintf(stderr, "afmshell curve: %s\n", mesh_note.c_str());
 
   if (o.out_dir.empty()) o.out_dir = "out/" + c.name;
