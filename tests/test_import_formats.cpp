@@ -319,9 +319,11 @@ TEST(ContactPoint, ZeroForceAfterAdhesiveDip) {
     h.push_back(kCurve.height[i]);
     f.push_back(kCurve.force[i] + dip(t.contact_height - kCurve.height[i]));
   }
-  double zero = 0;  // upward zero crossing of the noise-free, baseline-free signal
+  // Upward zero crossing of the noise-free signal less the baseline line extended to it (the
+  // method's definition; the synthetic tilt itself stops at first touch, tilt * u after it).
+  double zero = 0;
   for (double u = 0; u < 100e-9; u += 0.01e-9)
-    if (afm::testdata::shell_force(t, u) + dip(u) <= 0) zero = u;
+    if (afm::testdata::shell_force(t, u) + dip(u) + t.tilt * u <= 0) zero = u;
   afm::analysis::ContactOptions o;
   o.method = afm::analysis::ContactMethod::ZeroForce;
   const auto r = afm::analysis::baseline_and_contact(h, f, t.k, o);
@@ -331,8 +333,7 @@ TEST(ContactPoint, ZeroForceAfterAdhesiveDip) {
   EXPECT_GT(zero, 5e-9);
   EXPECT_GT(r.contact_uncertainty, 0.0);
   EXPECT_LT(r.contact_uncertainty, 3e-9);
-  EXPECT_NEAR(r.contact_height, t.contact_height - zero, 2 * r.contact_uncertainty + 1.7e-9)
-      << "uncertainty " << r.contact_uncertainty << ", sampling 1.7 nm";
+  EXPECT_NEAR(r.contact_height, t.contact_height - zero, 2 * r.contact_uncertainty);
   EXPECT_NEAR(r.baseline_slope, t.tilt, 0.05 * std::abs(t.tilt));
 }
 
@@ -376,6 +377,42 @@ TEST(ContactPoint, StatedUncertaintyOverSeeds) {
   EXPECT_GE(within2, 0.90 * runs) << "2 sigma covers about 95 %";
   EXPECT_LT(std::abs(mean), 0.3 * mean_sigma) << "no bias";
   EXPECT_LT(mean_sigma, 1e-9);
+}
+
+} // namespace
+
+namespace {
+
+TEST(ContactPoint, ZeroForceUncertaintyOverSeeds) {
+  const double jump = 0.4e-9, width = 15e-9;
+  auto dip = [&](double travel) { return -jump * std::exp(-std::pow(travel / width, 2)); };
+  Truth t;
+  double zero = 0;  // as in ZeroForceAfterAdhesiveDip
+  for (double u = 0; u < 100e-9; u += 0.01e-9)
+    if (afm::testdata::shell_force(t, u) + dip(u) + t.tilt * u <= 0) zero = u;
+  int within1 = 0, within2 = 0;
+  double mean = 0, mean_sigma = 0;
+  const int runs = 60;
+  for (int s = 0; s < runs; ++s) {
+    t.seed = 2000 + s;
+    const auto c = afm::testdata::make_curve(t);
+    std::vector<double> h, f;
+    for (std::size_t i = 0; i < t.approach; ++i)
+      h.push_back(c.height[i]), f.push_back(c.force[i] + dip(t.contact_height - c.height[i]));
+    afm::analysis::ContactOptions o;
+    o.method = afm::analysis::ContactMethod::ZeroForce;
+    const auto r = afm::analysis::baseline_and_contact(h, f, t.k, o);
+    const double err = r.contact_height - (t.contact_height - zero);
+    within1 += std::abs(err) <= r.contact_uncertainty;
+    within2 += std::abs(err) <= 2 * r.contact_uncertainty;
+    mean += err / runs;
+    mean_sigma += r.contact_uncertainty / runs;
+  }
+  std::printf("zero-force seeds: %d/%d within 1 sigma, %d/%d within 2 sigma; mean error %+.3f nm, mean sigma %.3f nm\n",
+              within1, runs, within2, runs, mean * 1e9, mean_sigma * 1e9);
+  EXPECT_GE(within1, 0.55 * runs) << "1 sigma covers about 68 %";
+  EXPECT_GE(within2, 0.90 * runs) << "2 sigma covers about 95 %";
+  EXPECT_LT(std::abs(mean), 0.3 * mean_sigma) << "no bias";
 }
 
 } // namespace

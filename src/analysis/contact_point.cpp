@@ -185,12 +185,44 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
         r.fitted_points = nb;
         r.noise = base.rms * Fs;
       }
-      const std::size_t a = j >= 3 ? j - 3 : 0, b = std::min(j + 5, n);
-      std::vector<double> xs(x.begin() + a, x.begin() + b), gs;
-      for (std::size_t i = a; i < b; ++i) gs.push_back(f[i] - base.at(x[i]));
-      const Line local = fit_line(xs, gs, xs.size());
-      const double slope = std::abs(local.p1);
-      r.contact_uncertainty = (slope > 0 ? base.rms / slope : std::abs(x[j + 1] - x[j])) * U;
+      // The zero of a line through the 10 points around the crossing: the last crossing of
+      // the noisy data alone comes late; its standard error is that of the line's root.
+      r.contact_uncertainty = std::abs(x[j + 1] - x[j]) * U;
+      for (int pass = 0; pass < 2; ++pass) {
+        std::size_t mid = j;
+        while (mid + 1 < n && x[mid + 1] <= uc) ++mid;
+        const std::size_t a = mid >= 4 ? mid - 4 : 0, b = std::min(a + 10, n);
+        std::vector<double> xs(x.begin() + a, x.begin() + b), gs;
+        for (std::size_t i = a; i < b; ++i) gs.push_back(f[i] - base.at(x[i]));
+        const Line local = fit_line(xs, gs, xs.size());
+        if (!(local.p1 > 0)) break;
+        double xm = 0, sxx = 0;
+        for (double v : xs) xm += v / xs.size();
+        for (double v : xs) sxx += (v - xm) * (v - xm);
+        const double lin = -local.p0 / local.p1;
+        const double stat = base.rms / local.p1 * std::sqrt(1.0 / xs.size() + (lin - xm) * (lin - xm) / sxx);
+        // A parabola through the same points: its root where the curvature matters, and the
+        // difference to the line's root as a systematic error.
+        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < xs.size(); ++i) {
+          const double d = xs[i] - xm;
+          const Eigen::Vector3d row(1.0, d, d * d);
+          A += row * row.transpose();
+          rhs += row * gs[i];
+        }
+        const Eigen::Vector3d q = A.ldlt().solve(rhs);
+        double quad = lin;
+        const double disc = q[1] * q[1] - 4 * q[2] * q[0];
+        if (std::abs(q[2]) > 0 && disc >= 0) {
+          const double r1 = xm + (-q[1] + std::sqrt(disc)) / (2 * q[2]), r2 = xm + (-q[1] - std::sqrt(disc)) / (2 * q[2]);
+          quad = std::abs(r1 - lin) < std::abs(r2 - lin) ? r1 : r2;
+          if (std::abs(quad - lin) > 2 * (xs.back() - xs.front())) quad = lin;
+        }
+        uc = quad;
+        r.contact_uncertainty = std::hypot(stat, quad - lin) * U;
+        j = mid;
+      }
     }
   }
   r.contact_height = height[0] - r.travel_sign * uc * U;
