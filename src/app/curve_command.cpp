@@ -109,18 +109,18 @@ int run_curve(CurveOptions o) {
   ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                              : path::Continuation::Natural;
   ps.solver_for = homotopy_solvers(c);
-  Watchdog watchdog(o.solve_timeout, [&] {
+  auto watchdog = std::make_unique<Watchdog>(o.solve_timeout, [&] {
     std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve finished within %g s (--solve-timeout); "
                          "nothing written to %s\n", o.solve_timeout, folder.dir().c_str());
     folder.abandon();
   });
   ProgressLine progress(!o.quiet && isatty(STDERR_FILENO), c.run.max_deformation);
   ps.progress = [&](double frac, const path::Observables& ob) {
-    watchdog.beat();
+    watchdog->beat();
     progress.update(frac, ob.force * Fs);
   };
   ps.log = [&](const std::string& line) {
-    watchdog.beat();
+    watchdog->beat();
     if (o.verbose) std::fprintf(stderr, "  %s\n", line.c_str());
   };
   if (!o.quiet)
@@ -130,9 +130,11 @@ int run_curve(CurveOptions o) {
   const auto t0 = std::chrono::steady_clock::now();
   const path::ForceCurve curve = path::trace_curve(*solver, m, ps);
 
+  watchdog->beat();
   std::vector<double> snaps_hat;
   for (double d : c.run.snapshots) snaps_hat.push_back(d / L);
   const auto profiles = path::snapshot_profiles(*solver, curve, snaps_hat);
+  watchdog.reset(); // the solves are done: from here on nothing may remove the staged run
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   io::write_curve_csv(folder.path("curve.csv"), m, curve);
