@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string_view>
 
@@ -68,7 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   afm::model::Case c;
   try {
     c = afm::io::parse_case(text, "fuzz.toml");
-  } catch (const std::invalid_argument&) {
+  } catch (const std::invalid_argument& e) {
+    if (fuzz_verbose()) std::fprintf(stderr, "rejected: %s\n", e.what());
     return 0; // the documented rejection
   }
   check_case(c);

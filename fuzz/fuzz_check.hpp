@@ -14,3 +14,10 @@
       std::abort();                                                                         \
     }                                                                                       \
   } while (0)
+
+/// True when AFM_FUZZ_VERBOSE is set: the targets then print why an input was rejected, to
+/// check by hand that seeds reach the readers' depths (run a target on files, not folders).
+inline bool fuzz_verbose() {
+  static const bool verbose = std::getenv("AFM_FUZZ_VERBOSE") != nullptr;
+  return verbose;
+}

@@ -46,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   afm::analysis::SampledCurve curve;
   try {
     curve = afm::analysis::read_force_csv(path);
-  } catch (const std::runtime_error&) {
+  } catch (const std::runtime_error& e) {
+    if (fuzz_verbose()) std::fprintf(stderr, "rejected: %s\n", e.what());
     return 0; // the documented rejection
   }
   FUZZ_CHECK(!curve.delta_c.empty(), "accepted a curve without points");

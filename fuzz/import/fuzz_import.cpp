@@ -68,7 +68,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   afm::io::ForceCurve c;
   try {
     c = afm::io::read_force_file(path, options);
-  } catch (const afm::io::ImportError&) {
+  } catch (const afm::io::ImportError& e) {
+    if (fuzz_verbose()) std::fprintf(stderr, "rejected: %s\n", e.what());
     return 0; // the documented rejection
   }
   const std::size_t n = c.points();

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The sanitizer suite: builds afmshell, the fast (unit-labelled) tests and the libFuzzer
+# targets with AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g, assertions on)
+# into build-asan/, runs `ctest -L unit` under them, then a smoke run of every fuzz target
+# (FUZZ_SMOKE_RUNS executions each, default 20000). Any sanitizer report fails the run (UBSan
+# does not recover; LeakSanitizer is on). .ci/run calls it after scripts/run-tests.sh.
+#
+#   scripts/run-sanitizers.sh [extra ctest arguments]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+t0=$(date +%s)
+build=build-asan
+jobs=${SANITIZE_JOBS:-$(nproc)}
+[ "$jobs" -gt 2 ] && jobs=2
+
+cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Asan \
+  -DCMAKE_CXX_FLAGS_ASAN="-O1 -g" -DAFM_SANITIZE=ON -DAFM_FUZZ=ON \
+  -DAFM_BUILD_TESTS=ON -DAFM_BUILD_BENCH=OFF >/dev/null
+
+# Only the fast tests: the test executables tests/CMakeLists.txt labels "unit" (file names
+# without slow|curve|paper), so that the slow curve tests are not even built here.
+unit_tests=()
+for f in tests/test_*.cpp; do
+  name=$(basename "$f" .cpp)
+  [[ $name =~ slow|curve|paper ]] || unit_tests+=("$name")
+done
+cmake --build "$build" -j"$jobs" --target afmshell fuzz_targets "${unit_tests[@]}"
+t1=$(date +%s)
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+ctest --test-dir "$build" -L unit --output-on-failure -j"$jobs" "$@"
+t2=$(date +%s)
+
+FUZZ_BUILD=$build FUZZ_NO_BUILD=1 FUZZ_MAX_TIME=${FUZZ_SMOKE_MAX_TIME:-120} \
+  bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-20000}"
+t3=$(date +%s)
+echo "run-sanitizers: build $((t1 - t0)) s, ctest -L unit $((t2 - t1)) s, fuzz smoke $((t3 - t2)) s, total $((t3 - t0)) s"
