@@ -5,7 +5,10 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libsundials-dev libeigen3-dev libboost-dev libgsl-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-      libgtest-dev libzip-dev python3-matplotlib python3-numpy)
+      libgtest-dev libzip-dev python3-matplotlib python3-numpy
+      # clang and its compiler-rt (only recommended by clang, so named): the sanitizer
+      # suite and the libFuzzer targets (scripts/run-sanitizers.sh, scripts/fuzz.sh)
+      clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
