@@ -255,9 +255,13 @@ ContactResult baseline_and_contact(const io::ForceCurve& c, const ContactOptions
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < c.points(); ++i)
     if (c.segment[i] == 0) ha.push_back(h[i]), fa.push_back(c.force[i]), rows.push_back(i);
-  ContactResult r = baseline_and_contact(ha, fa, *c.spring_constant, o);
-  r.rows = rows;
-  return r;
+  try {
+    ContactResult r = baseline_and_contact(ha, fa, *c.spring_constant, o);
+    r.rows = rows;
+    return r;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(c.source + ": " + e.what());
+  }
 }
 
 } // namespace afm::analysis
