@@ -33,7 +33,10 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 ctest --test-dir "$build" -L unit --output-on-failure -j"$jobs" "$@"
 t2=$(date +%s)
 
+fuzz_rc=0
 FUZZ_BUILD=$build FUZZ_NO_BUILD=1 FUZZ_MAX_TIME=${FUZZ_SMOKE_MAX_TIME:-120} \
-  bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-20000}"
+  bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-20000}" || fuzz_rc=$?
 t3=$(date +%s)
 echo "run-sanitizers: build $((t1 - t0)) s, ctest -L unit $((t2 - t1)) s, fuzz smoke $((t3 - t2)) s, total $((t3 - t0)) s"
+echo "run-sanitizers: CPU time (user, system) of the script, then of everything it ran:"; times
+[ "$fuzz_rc" -eq 0 ] || { echo "run-sanitizers: a fuzz target found something (above)"; exit 1; }
