@@ -95,6 +95,20 @@ TEST(ImportCli, MeasuredHeightOnRequest) {
   EXPECT_NEAR(j["contact"]["contact_height_m"].get<double>(), kTruth.contact_height + 5e-6, 5e-9) << "measured = piezo + 5 um";
 }
 
+TEST(ImportCli, Latin1HeaderValuesAndReservedKeys) {
+  // JPK properties files are Latin-1 ("\xb5m"); a header key may also be one import.json uses.
+  auto e = afm::testdata::jpk_entries(kTruth, kCurve);
+  e[0].data += "segments=3\nforce-scan-series.description.probe=tipless 2 \xb5m\n";
+  const std::string d = scratch();
+  const std::string in = d + "/latin1.jpk-force", out = d + "/out_latin1";
+  afm::testdata::write_zip(in, e);
+  std::string log;
+  ASSERT_EQ(run_afmshell("import " + in + " --out " + out, d, log), 0) << log;
+  const auto j = nlohmann::json::parse(slurp(out + "/import.json"));
+  EXPECT_TRUE(j["header"]["segments"].is_object());
+  EXPECT_EQ(j["header"]["force-scan-series.description.probe"], "tipless 2 \xef\xbf\xbdm");
+}
+
 TEST(ImportCli, BadInputExitsTwoAndWritesNothing) {
   const std::string d = scratch();
   const std::string in = d + "/volts.csv";

@@ -202,6 +202,18 @@ TEST(ImportErrors, NoContactInApproach) {
   }
 }
 
+TEST(ImportErrors, HeaderKeysTheReadersUseThemselves) {
+  // '# ignored_columns:' and '# segments:' in a file's header once made nlohmann::json throw.
+  std::string plain = "# ignored_columns: 0.05\nheight (um),force_nN,extra\n";
+  for (int i = 0; i < 12; ++i) plain += std::to_string(1.0 - 0.01 * i) + "," + std::to_string(i < 4 ? 0.0 : 0.1 * i) + ",x\n";
+  const auto c = afm::io::read_force_file(file("reserved.csv", plain), {});
+  EXPECT_EQ(c.header["ignored_columns"][0], "extra");
+  std::string txt = "# TEXT EXPORT\n# segments: 2\n# segmentIndex: 0\n# segment: extend\n# columns: height vDeflection\n# units: m N\n";
+  for (int i = 0; i < 12; ++i) txt += std::to_string(1e-6 - 1e-8 * i) + " " + std::to_string(i < 4 ? 0.0 : 1e-10 * i) + "\n";
+  const auto t = afm::io::read_force_file(file("reserved.txt", txt), with_k());
+  EXPECT_TRUE(t.header["segments"].is_object());
+}
+
 TEST(ImportErrors, FlippedForceSign) {
   std::vector<double> h(kCurve.height.begin(), kCurve.height.begin() + kTruth.approach), f;
   for (std::size_t i = 0; i < kTruth.approach; ++i) f.push_back(-kCurve.force[i]);

@@ -108,7 +108,9 @@ int run_import(const ImportCli& o) {
   const std::filesystem::path dir(o.out);
   io::write_text_atomically((dir / "force_distance.csv").string(), csv);
   if (contact) io::write_text_atomically((dir / "deformation.csv").string(), deformation);
-  io::write_text_atomically((dir / "import.json").string(), meta.dump(2) + "\n");
+  // Header values are the file's bytes: JPK properties are Latin-1, so invalid UTF-8 is replaced.
+  const std::string json_text = meta.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  io::write_text_atomically((dir / "import.json").string(), json_text);
   if (!o.quiet) {
     std::cout << o.file << ": " << curve.format << ", " << curve.points() << " points in " << curve.segments.size() << " segments";
     if (curve.spring_constant) std::cout << ", k = " << *curve.spring_constant << " N/m";

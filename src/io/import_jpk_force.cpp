@@ -218,13 +218,14 @@ ForceCurve read_jpk_force(const std::filesystem::path& path, const ImportOptions
   std::vector<std::string> names;
   double t0 = 0;
   std::optional<double> file_k, file_s;
+  nlohmann::json segment_keys = nlohmann::json::object();
   for (int s = 0;; ++s) {
     const std::string dir = "segments/" + std::to_string(s) + "/";
     if (!zip.has(dir + "segment-header.properties")) break;
     Reader r{zip, parse_properties(zip.read(dir + "segment-header.properties")), dir + "segment-header.properties"};
     substitute_shared(r.props, shared);
     r.props.insert(general.begin(), general.end());
-    for (const auto& [k, v] : r.props) c.header["segments"][std::to_string(s)][k] = v;
+    for (const auto& [k, v] : r.props) segment_keys[std::to_string(s)][k] = v;
     const double np = r.number("force-segment-header.num-points");
     if (!(np >= 0 && np <= 1e9) || np != std::floor(np)) fail(zip.path, 0, 0, "force-segment-header.num-points is not a count in " + r.where);
     const auto n = static_cast<std::size_t>(np);
@@ -272,6 +273,7 @@ ForceCurve read_jpk_force(const std::filesystem::path& path, const ImportOptions
     c.segment.insert(c.segment.end(), n, s);
   }
   if (names.empty()) fail(zip.path, 0, 0, "no segments/0/segment-header.properties in the archive");
+  c.header["segments"] = segment_keys; // replaces a header.properties key of that name
   for (auto* col : {&c.height_piezo, &c.height_measured})
     if (col->size() != c.segment.size()) col->clear();
   assign_segments(c, names);

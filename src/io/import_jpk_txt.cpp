@@ -77,6 +77,7 @@ ForceCurve read_jpk_txt(const std::filesystem::path& path, const ImportOptions& 
   std::vector<std::string> seg_names;
   std::optional<double> file_k, file_s;
   bool volts = false, deflection_m = false;
+  nlohmann::json segment_keys = nlohmann::json::object();
   for (std::size_t s = 0; s < blocks.size(); ++s) {
     const Block& b = blocks[s];
     if (b.columns.empty()) fail(t.path, 0, 0, "segment " + std::to_string(s) + " has no '# columns:' line");
@@ -99,8 +100,9 @@ ForceCurve read_jpk_txt(const std::filesystem::path& path, const ImportOptions& 
     if (!file_k) file_k = number_key(b.keys, c.header, "springConstant");
     if (!file_s) file_s = number_key(b.keys, c.header, "sensitivity");
     seg_names.push_back(b.name.empty() ? "segment " + std::to_string(s) : b.name);
-    c.header["segments"][std::to_string(s)] = b.keys;
+    segment_keys[std::to_string(s)] = b.keys;
   }
+  c.header["segments"] = segment_keys; // replaces a header key of that name
   double v_to_m = 1.0;
   if (volts) {
     v_to_m = require_sensitivity(t.path, o, file_s, "to convert vDeflection from volts");

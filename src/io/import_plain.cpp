@@ -83,12 +83,13 @@ ForceCurve read_plain(const std::filesystem::path& path, const ImportOptions& o)
       {Role::Time, &c.time}, {Role::Piezo, &c.height_piezo}, {Role::Measured, &c.height_measured},
       {Role::Deflection, &c.deflection}, {Role::Force, &c.force}, {Role::Tip, &c.tip_position}};
   bool volts = false;
+  nlohmann::json ignored = nlohmann::json::array();
   for (std::size_t j = 0; j < names.size(); ++j) {
     UnitSuffix u = split_unit(names[j]);
     const Role r = role_of(u.name);
     Col col{r, u, nullptr};
     if (r == Role::None) {
-      c.header["ignored_columns"].push_back(std::string(trim(names[j])));
+      ignored.push_back(std::string(trim(names[j])));
     } else if (r != Role::Segment) {
       const Quantity want = r == Role::Time ? Quantity::Time : r == Role::Force ? Quantity::Force : Quantity::Length;
       const bool ok = u.quantity == want || (r == Role::Deflection && u.quantity == Quantity::Voltage);
@@ -105,6 +106,7 @@ ForceCurve read_plain(const std::filesystem::path& path, const ImportOptions& o)
     }
     cols.push_back(col);
   }
+  if (!ignored.empty()) c.header["ignored_columns"] = ignored; // replaces a comment key of that name
   std::vector<std::size_t> empty(names.size(), 0), rows;
   std::vector<std::vector<std::string_view>> cells;
   for (std::size_t i = header; i < t.lines.size(); ++i) {
