@@ -4,3 +4,9 @@
 add_executable(bench_curve bench_curve.cpp ${CMAKE_SOURCE_DIR}/src/app/solver_factory.cpp)
 target_link_libraries(bench_curve PRIVATE afm_core)
 target_compile_definitions(bench_curve PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Micro-benchmark of the membrane tensions (written out, and from the energy by dual numbers) and
+# of the shooting right-hand side (issue 10, item 3).
+add_executable(bench_membrane_laws bench_membrane_laws.cpp)
+target_link_libraries(bench_membrane_laws PRIVATE afm_core)
+target_compile_definitions(bench_membrane_laws PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

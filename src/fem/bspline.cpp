@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <boost/math/quadrature/gauss.hpp>
+
 namespace afm::fem {
 
 CubicBSpline::CubicBSpline(std::vector<double> breaks) : breaks_(std::move(breaks)) {
@@ -75,32 +77,38 @@ void CubicBSpline::eval(int e, double xi, double out[3][4]) const {
   }
 }
 
-GaussRule gauss_legendre(int n) {
-  // nodes and weights on [-1, 1]
-  static const std::vector<std::vector<double>> X = {
-      {0.0},
-      {-0.5773502691896257645, 0.5773502691896257645},
-      {-0.7745966692414833770, 0.0, 0.7745966692414833770},
-      {-0.8611363115940525752, -0.3399810435848562648, 0.3399810435848562648, 0.8611363115940525752},
-      {-0.9061798459386639928, -0.5384693101056830910, 0.0, 0.5384693101056830910, 0.9061798459386639928},
-      {-0.9324695142031520278, -0.6612093864662645137, -0.2386191860831969086, 0.2386191860831969086,
-       0.6612093864662645137, 0.9324695142031520278}};
-  static const std::vector<std::vector<double>> W = {
-      {2.0},
-      {1.0, 1.0},
-      {0.5555555555555555556, 0.8888888888888888889, 0.5555555555555555556},
-      {0.3478548451374538574, 0.6521451548625461426, 0.6521451548625461426, 0.3478548451374538574},
-      {0.2369268850561890875, 0.4786286704993664680, 0.5688888888888888889, 0.4786286704993664680,
-       0.2369268850561890875},
-      {0.1713244923791703450, 0.3607615730481386076, 0.4679139345726910474, 0.4679139345726910474,
-       0.3607615730481386076, 0.1713244923791703450}};
-  if (n < 1 || n > 6) throw std::invalid_argument("Gauss-Legendre rules with 1..6 points only");
+namespace {
+/// The n-point rule of Boost.Math (its non-negative nodes, ascending, mirrored) mapped to [0, 1].
+template <unsigned N>
+GaussRule boost_rule() {
+  using Rule = boost::math::quadrature::gauss<double, N>;
+  const auto& x = Rule::abscissa();
+  const auto& w = Rule::weights();
+  const size_t half = x.size();
   GaussRule g;
-  for (int i = 0; i < n; ++i) {
-    g.x.push_back(0.5 * (X[static_cast<size_t>(n - 1)][static_cast<size_t>(i)] + 1.0));
-    g.w.push_back(0.5 * W[static_cast<size_t>(n - 1)][static_cast<size_t>(i)]);
+  for (size_t k = half; k-- > 0;) {
+    if (x[k] == 0.0) continue; // the centre, added once below
+    g.x.push_back(0.5 * (1.0 - x[k]));
+    g.w.push_back(0.5 * w[k]);
+  }
+  for (size_t k = 0; k < half; ++k) {
+    g.x.push_back(0.5 * (1.0 + x[k]));
+    g.w.push_back(0.5 * w[k]);
   }
   return g;
+}
+} // namespace
+
+GaussRule gauss_legendre(int n) {
+  switch (n) {
+    case 1: return boost_rule<1>();
+    case 2: return boost_rule<2>();
+    case 3: return boost_rule<3>();
+    case 4: return boost_rule<4>();
+    case 5: return boost_rule<5>();
+    case 6: return boost_rule<6>();
+    default: throw std::invalid_argument("Gauss-Legendre rules with 1..6 points only");
+  }
 }
 
 std::vector<double> graded_breaks(const GradingRequest& req) {

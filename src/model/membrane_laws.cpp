@@ -1,31 +1,54 @@
 #include "model/membrane_laws.hpp"
+
+#include <cstdint>
+#include <tuple>
+
+#include <boost/math/tools/roots.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+
 #include "model/dual.hpp"
 
 namespace afm::model {
 
 bool MembraneLaw::stretch_s_for_tension(double tau, double l2, double guess, double& l1) const {
-  // tension_s is increasing in l1 over the physical range of every law; bracket a root and
-  // run Newton, falling back to bisection when a step leaves the bracket.
-  auto f = [&](double x, double& df) {
+  // tension_s increases with l1 over the physical range of every law: Boost's safeguarded
+  // Newton from the guess (steps that leave the shrinking bracket become bisections), with the
+  // derivative from one dual part. Where the tension falls with l1 (the Skalak law under strong
+  // azimuthal compression, below its minimum) Newton walks to the bracket's end; TOMS 748 on the
+  // sign-change bracket [1e-3, 1e3] then finds the root.
+  auto f = [&](double x) {
     const auto t = tension_s(Dual<1>::variable(x, 0), Dual<1>(l2));
-    df = t.d[0];
-    return t.v - tau;
+    return std::make_tuple(t.v - tau, t.d[0]);
   };
-  double lo = 1e-3, hi = 1e3, dlo = 0, dhi = 0;
-  if (f(lo, dlo) > 0 || f(hi, dhi) < 0) return false;
-  double x = (guess > lo && guess < hi) ? guess : 1.0;
-  for (int it = 0; it < 100; ++it) {
-    double df = 0;
-    const double r = f(x, df);
-    if (r > 0) hi = x; else lo = x;
-    if (std::abs(r) <= 1e-15 * (1.0 + std::abs(tau))) { l1 = x; return true; }
-    double xn = (df > 0) ? x - r / df : 0.5 * (lo + hi);
-    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-    if (std::abs(xn - x) <= 1e-15 * x) { l1 = xn; return true; }
-    x = xn;
+  auto converged = [&](double x) {
+    const auto [r, dr] = f(x);
+    return r == 0.0 || (dr > 0.0 && std::abs(r / dr) <= 1e-12 * x);
+  };
+  const double lo = 1e-3, hi = 1e3;
+  const double f_lo = std::get<0>(f(lo)), f_hi = std::get<0>(f(hi));
+  if (f_lo > 0 || f_hi < 0) return false;
+  const double x0 = (guess > lo && guess < hi) ? guess : 1.0;
+  // Newton doubles the digits per step: a relative step below 2^-40 leaves x good to rounding.
+  constexpr int digits = 40;
+  std::uintmax_t iterations = 100;
+  try {
+    l1 = boost::math::tools::newton_raphson_iterate(f, x0, lo, hi, digits, iterations);
+    if (converged(l1)) return true;
+  } catch (const boost::math::evaluation_error&) {
   }
-  l1 = x;
-  return (hi - lo) < 1e-10 * x;
+  if (f_lo == 0.0 || f_hi == 0.0) {
+    l1 = f_lo == 0.0 ? lo : hi;
+    return true;
+  }
+  iterations = 100;
+  try {
+    const auto [a, b] = boost::math::tools::toms748_solve([&](double x) { return std::get<0>(f(x)); }, lo, hi, f_lo,
+                                                          f_hi, boost::math::tools::eps_tolerance<double>(), iterations);
+    l1 = 0.5 * (a + b);
+  } catch (const boost::math::evaluation_error&) {
+    return false;
+  }
+  return std::abs(std::get<0>(f(l1))) <= 1e-12 * (1.0 + std::abs(tau)) || converged(l1);
 }
 
 } // namespace afm::model

@@ -18,7 +18,12 @@
 // normal pointing out of the tip; its gradient is n (A-8a, b, since (x - c) || n).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <tuple>
+
+#include <boost/math/tools/roots.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
 
 #include "model/dual.hpp"
 
@@ -139,25 +144,49 @@ inline TipProjection TipProfile::project(double r, double zr) const {
   const double sign = r < 0.0 ? -1.0 : 1.0;
   const double ra = std::abs(r);
   const double scale = kind == Kind::Paraboloid ? std::max(Rc, ra) : 1.0; // of t
-  double lo = 0.0, hi = bracket_end(ra, zr);
-  double t = std::clamp(guess(ra, zr), lo, hi);
-  double F = 0.0, dF = 0.0;
-  for (p.iterations = 1; p.iterations <= max_iterations; ++p.iterations) {
+  const double lo = 0.0, hi = bracket_end(ra, zr);
+  const double t0 = std::clamp(guess(ra, zr), lo, hi);
+  auto f = [&](double t) {
+    double F, dF;
     condition(t, ra, zr, F, dF);
-    if (F == 0.0) break;
-    (F < 0.0 ? lo : hi) = t;
-    double next = t - F / dF;
-    if (!(dF > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - t);
-    t = next;
-    if (step <= 1e-13 * scale) { // quadratic convergence: t is now good to rounding
-      condition(t, ra, zr, F, dF);
-      break;
-    }
+    return std::make_tuple(F, dF);
+  };
+  // Newton doubles the digits per step: a relative step below 2^-40 leaves t good to rounding.
+  constexpr int digits = 40;
+  const std::uintmax_t budget = static_cast<std::uintmax_t>(std::max(max_iterations, 1));
+  std::uintmax_t used = budget;
+  double t = t0;
+  double F = 0.0, dF = 0.0;
+  auto converged_at = [&](double x) { // updates F, dF: a further Newton step is below rounding of t's scale
+    condition(x, ra, zr, F, dF);
+    return F == 0.0 || (dF > 0.0 && std::abs(F / dF) <= 1e-13 * scale);
+  };
+  bool threw = false; // Boost's Newton lost its bracket's sign change: F' <= 0 on the way
+  try {
+    t = boost::math::tools::newton_raphson_iterate(f, t0, lo, hi, digits, used);
+  } catch (const boost::math::evaluation_error&) {
+    threw = true;
   }
+  bool converged = !threw && converged_at(t);
+  if (!converged && (threw || used < budget)) {
+    // Newton met F' <= 0 (no minimum there) and walked off: TOMS 748 on the sign change
+    // F(lo) <= 0 <= F(hi), within its own max_iterations, finds the root, which the curvature
+    // check below judges.
+    std::uintmax_t left = threw ? budget : budget - used;
+    try {
+      const auto [t_lo, t_hi] = boost::math::tools::toms748_solve([&](double x) { return std::get<0>(f(x)); }, lo,
+                                                                  hi, boost::math::tools::eps_tolerance<double>(), left);
+      t = 0.5 * (t_lo + t_hi);
+      converged = converged_at(t) || (t_hi - t_lo) <= 1e-13 * scale;
+    } catch (const boost::math::evaluation_error&) {
+      converged = converged_at(t);
+    }
+    used = threw ? left : used + left;
+  }
+  p.iterations = static_cast<int>(used);
   p.t = sign * t;
   p.residual = F;
-  if (p.iterations > max_iterations) {
+  if (!converged && dF > 0.0) {
     p.why = "no convergence in " + std::to_string(max_iterations) + " iterations (r = " + std::to_string(r) +
             ", z - z_cs = " + std::to_string(zr) + ")";
     return p;
