@@ -46,12 +46,10 @@ template <class E, class F> std::string message_of(F&& f) {
 // returned as a value although units.hpp promises only finite numbers (the fuzz target's
 // invariant; the case file then had ambient_pressure = inf).
 TEST(FuzzRegressions, UnitOverflowToInfinityIsRejected) {
-  for (const auto& [text, d] : {std::pair{"1e300 GPa", Dimension::Pressure},
-                                std::pair{"-1e300 GPa", Dimension::Pressure},
-                                std::pair{"1.7e308 atm", Dimension::Pressure},
-                                std::pair{"1e306 kPa", Dimension::Pressure}}) {
-    const std::string m = message_of<std::invalid_argument>(
-        [&] { parse_quantity(text, d, "case file x.toml: [fluid] ambient_pressure"); });
+  for (const char* text : {"1e300 GPa", "-1e300 GPa", "1.7e308 atm", "1e306 kPa"}) {
+    const std::string m = message_of<std::invalid_argument>([&] {
+      parse_quantity(text, Dimension::Pressure, "case file x.toml: [fluid] ambient_pressure");
+    });
     EXPECT_NE(m.find("[fluid] ambient_pressure"), std::string::npos) << m;
     EXPECT_NE(m.find("not a finite double"), std::string::npos) << m;
   }
@@ -103,8 +101,9 @@ TEST(FuzzRegressions, BareTomlInfAndNanAreRejected) {
         std::tuple{"delta_a = \"10 nm\"", "delta_a = nan", "[cantilever] delta_a = nan"},
         std::tuple{"max_deformation = \"80 nm\"", "max_deformation = \"80 nm\"\nsnapshots = [inf]",
                    "[run] snapshots[0] = inf"}}) {
-    const std::string m = message_of<std::invalid_argument>(
-        [&] { afm::io::parse_case(with(from, to), "fuzz.toml"); });
+    const std::string text = with(from, to); // (clang 14 cannot capture structured bindings)
+    const std::string m =
+        message_of<std::invalid_argument>([&] { afm::io::parse_case(text, "fuzz.toml"); });
     EXPECT_NE(m.find("case file fuzz.toml: " + std::string(key)), std::string::npos) << m;
     EXPECT_NE(m.find("finite"), std::string::npos) << m;
   }
