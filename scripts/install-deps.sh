@@ -6,6 +6,9 @@ pkgs=(build-essential cmake pkg-config
       libsundials-dev libeigen3-dev libboost-dev libgsl-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libzip-dev python3-matplotlib python3-numpy
+      # libzip's CMake package names its tools' binaries, and find_package(libzip) fails
+      # without them (Debian 12 packages them apart from libzip-dev)
+      zipcmp zipmerge ziptool
       # clang and its compiler-rt (only recommended by clang, so named): the sanitizer
       # suite and the libFuzzer targets (scripts/run-sanitizers.sh, scripts/fuzz.sh)
       clang libclang-rt-14-dev)
