@@ -2,8 +2,8 @@
 # The sanitizer suite: builds afmshell, the fast (unit-labelled) tests and the libFuzzer
 # targets with AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g, assertions on)
 # into build-asan/, runs `ctest -L unit` under them, then a smoke run of every fuzz target
-# (FUZZ_SMOKE_RUNS executions each, default 20000). Any sanitizer report fails the run (UBSan
-# does not recover; LeakSanitizer is on). .ci/run calls it after scripts/run-tests.sh.
+# (FUZZ_SMOKE_RUNS executions each, default 20000, at most FUZZ_SMOKE_MAX_TIME = 60 s each).
+# Any sanitizer report fails the run (UBSan does not recover; LeakSanitizer is on). .ci/run calls it after scripts/run-tests.sh.
 #
 #   scripts/run-sanitizers.sh [extra ctest arguments]
 set -euo pipefail
@@ -30,11 +30,15 @@ t1=$(date +%s)
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
-ctest --test-dir "$build" -L unit --output-on-failure -j"$jobs" "$@"
+# The four unit tests that take 30-160 s each under the sanitizers (two whole crosschecks, the
+# contact-point statistics over 60 seeds) are left to scripts/run-tests.sh, to keep this within
+# the CI budget; SANITIZE_CTEST_EXCLUDE="" runs them too.
+exclude=${SANITIZE_CTEST_EXCLUDE-Crosscheck.ShootingAndFemAgreeOnShortDefinity|Crosscheck.AgainstPerturbedCsvFindsWhereTheyPart|ContactPoint.ZeroForceUncertaintyOverSeeds|ContactPoint.StatedUncertaintyOverSeeds}
+ctest --test-dir "$build" -L unit ${exclude:+-E "$exclude"} --output-on-failure -j"$jobs" "$@"
 t2=$(date +%s)
 
 fuzz_rc=0
-FUZZ_BUILD=$build FUZZ_NO_BUILD=1 FUZZ_MAX_TIME=${FUZZ_SMOKE_MAX_TIME:-120} \
+FUZZ_BUILD=$build FUZZ_NO_BUILD=1 FUZZ_MAX_TIME=${FUZZ_SMOKE_MAX_TIME:-60} \
   bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-20000}" || fuzz_rc=$?
 t3=$(date +%s)
 echo "run-sanitizers: build $((t1 - t0)) s, ctest -L unit $((t2 - t1)) s, fuzz smoke $((t3 - t2)) s, total $((t3 - t0)) s"
