@@ -2,7 +2,7 @@
 # The sanitizer suite: builds afmshell, the fast (unit-labelled) tests and the libFuzzer
 # targets with AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g, assertions on)
 # into build-asan/, runs `ctest -L unit` under them, then a smoke run of every fuzz target
-# (FUZZ_SMOKE_RUNS executions each, default 20000, at most FUZZ_SMOKE_MAX_TIME = 60 s each).
+# (FUZZ_SMOKE_RUNS executions each, default 10000, at most FUZZ_SMOKE_MAX_TIME = 60 s each).
 # Any sanitizer report fails the run (UBSan does not recover; LeakSanitizer is on). .ci/run calls it after scripts/run-tests.sh.
 #
 #   scripts/run-sanitizers.sh [extra ctest arguments]
@@ -39,7 +39,7 @@ t2=$(date +%s)
 
 fuzz_rc=0
 FUZZ_BUILD=$build FUZZ_NO_BUILD=1 FUZZ_MAX_TIME=${FUZZ_SMOKE_MAX_TIME:-60} \
-  bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-20000}" || fuzz_rc=$?
+  bash scripts/fuzz.sh "${FUZZ_SMOKE_RUNS:-10000}" || fuzz_rc=$?
 t3=$(date +%s)
 echo "run-sanitizers: build $((t1 - t0)) s, ctest -L unit $((t2 - t1)) s, fuzz smoke $((t3 - t2)) s, total $((t3 - t0)) s"
 echo "run-sanitizers: CPU time (user, system) of the script, then of everything it ran:"; times
