@@ -5,6 +5,12 @@
 //     the issue-4 benchmark: one full curve of one case (default definity_fig7, its own [run]
 //     points) with the shooting solver (CVODES and Odeint) and the FEM at 400 and 1600
 //     elements, in one run on one machine; wall and CPU time of each;
+//   build/bench/bench_curve solver [repeats] [default|variants] [case stem]
+//     the issue-9 benchmark: Definity and PAH/PSS at 200 points, PLA R0 = 2 um, the different
+//     wetting, an MF capsule and the table-tennis ball, each with both integrators in one run
+//     (ratio CVODES / Odeint), with the Newton work (Jacobian passes, assembled Jacobians,
+//     residual passes); `variants` adds the runs without Jacobian reuse and with the secant
+//     predictor; a case stem runs that case alone;
 //   build/bench/bench_curve cases STEM [STEM ...]
 //     the issue-3 benchmark: the named cases (e.g. tabletennis_fig6 mf_fig11_mercade) with
 //     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
@@ -28,6 +34,7 @@
 #include "io/case_file.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
+#include "shooting/multiple_shooting.hpp"
 
 using namespace afm;
 
@@ -47,11 +54,20 @@ struct Timing {
   double wall = 1e300, cpu = 0;
   path::ForceCurve curve;
   int unknowns = 0;
+  shooting::NewtonReport work; ///< of the case's own solver (not the wall homotopy's)
+};
+
+/// A change to the shooting solver's Newton settings and the path's predictor (algorithm
+/// variants of the solver benchmark); the default changes nothing.
+struct Variant {
+  std::string label = "default";
+  bool reuse_jacobian = true;
+  bool tangent_predictor = true;
 };
 
 /// One full curve of case c (its [run] settings, with `points` if > 0), best of `repeats` by
 /// wall time; the solver comes from app::make_solver as in `afmshell curve`.
-Timing time_curve(model::Case c, int points, int repeats) {
+Timing time_curve(model::Case c, int points, int repeats, const Variant& v = {}) {
   if (points > 0) c.run.points = points;
   Timing t;
   for (int r = 0; r < repeats; ++r) {
@@ -60,7 +76,13 @@ Timing time_curve(model::Case c, int points, int repeats) {
     const double c0 = cpu_seconds();
     nlohmann::json settings;
     auto solver = app::make_solver(m, c, settings);
+    if (auto* sh = dynamic_cast<shooting::ShootingSolver*>(solver.get())) {
+      shooting::NewtonSettings ns = sh->newton_settings();
+      ns.reuse_jacobian = v.reuse_jacobian;
+      sh->set_newton_settings(ns);
+    }
     path::PathSettings ps;
+    ps.tangent_predictor = v.tangent_predictor;
     ps.max_deformation = c.run.max_deformation / m.scales.length;
     if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
     ps.points = c.run.points;
@@ -70,6 +92,7 @@ Timing time_curve(model::Case c, int points, int repeats) {
     path::ForceCurve curve = path::trace_curve(*solver, m, ps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - c0;
+    if (auto* sh = dynamic_cast<shooting::ShootingSolver*>(solver.get())) t.work = sh->work();
     if (wall < t.wall) {
       t.wall = wall;
       t.cpu = cpu;
@@ -167,9 +190,53 @@ int bench_cases(const std::vector<std::string>& stems) {
   }
   return 0;
 }
+/// The solver benchmark (issue 9): each case with both integrators in one run, the default
+/// algorithm and, with `variants`, modified Newton or the tangent predictor switched off.
+int bench_solver(int repeats, bool variants, const std::string& only) {
+  struct Item { const char* stem; int points; };
+  const Item items[] = {{"definity_fig7", 200}, {"pahpss_fig4", 200}, {"pla_fig10_R2", 0},
+                        {"teaching_wetting", 0}, {"mf_fig11_mercade", 0}, {"tabletennis_fig6", 0}};
+  std::vector<Variant> vs{Variant{}};
+  if (variants) {
+    vs.push_back({"no Jacobian reuse", false, true});
+    vs.push_back({"secant predictor", true, false});
+  }
+  std::printf("best of %d by wall time; CPU of that run; jac = Jacobian passes (forward sensitivities), "
+              "asm = Jacobians assembled from kept propagators, res = residual passes (states only)\n\n", repeats);
+  std::printf("| case | points | algorithm | integrator | solves (failed) | jac | asm | res | wall [s] | CPU [s] | "
+              "cvodes / odeint | F at the end [nN] |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Item& it : items) {
+    if (!only.empty() && only != it.stem) continue;
+    const model::Case c0 = load(it.stem);
+    const model::Model m = model::make_model(c0);
+    for (const Variant& v : vs) {
+      double wall[2] = {0, 0};
+      int k = 0;
+      for (const char* integ : {"cvodes", "odeint"}) {
+        model::Case c = c0;
+        c.run.integrator = integ;
+        const Timing t = time_curve(c, it.points, repeats, v);
+        wall[k] = t.wall;
+        char ratio[32] = "";
+        if (k == 1) std::snprintf(ratio, sizeof ratio, "%.2f", wall[0] / wall[1]);
+        std::printf("| %s | %zu | %s | %s | %d (%d) | %d | %d | %d | %.3f | %.3f | %s | %.6g%s |\n", it.stem,
+                    t.curve.points.size(), v.label.c_str(), integ, t.curve.solves, t.curve.failed_solves,
+                    t.work.jacobians, t.work.stale_jacobians, t.work.residuals, t.wall, t.cpu, ratio,
+                    end_force(t.curve, m) * 1e9, t.curve.complete ? "" : " (stopped)");
+        std::fflush(stdout);
+        ++k;
+      }
+    }
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "solver")
+    return bench_solver(argc > 2 ? std::atoi(argv[2]) : 1, argc > 3 && std::string(argv[3]) == "variants",
+                        argc > 4 ? argv[4] : "");
   if (argc > 1 && std::string(argv[1]) == "fem")
     return bench_fem(argc > 2 ? argv[2] : "definity_fig7", argc > 3 ? std::atoi(argv[3]) : 0,
                      argc > 4 ? std::atoi(argv[4]) : 1);

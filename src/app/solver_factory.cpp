@@ -29,7 +29,8 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
   auto solver = std::make_unique<shooting::ShootingSolver>(m, s);
   settings = {{"integrator", s.integrator}, {"rtol", s.rtol}, {"pole_start_s0", s.eps},
               {"segments", solver->nodes().size() - 1}, {"unknowns", solver->n_unknowns()},
-              {"newton_fnormtol", s.newton.fnormtol}};
+              {"newton_fnormtol", solver->newton_settings().fnormtol},
+              {"newton_reuse_jacobian", solver->newton_settings().reuse_jacobian}};
   return solver;
 }
 

@@ -1,5 +1,7 @@
 #include "path/continuation.hpp"
 
+#include "model/asymptotes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -82,16 +84,20 @@ void Tracer::log_solve(const Control& c, const SolveSummary& sum, const Observab
 
 bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                       std::string& why) {
-  // Secant predictor in the control parameter from the last two points.
   Eigen::VectorXd u;
   if (c.kind == ControlKind::Arclength) {
     u = c.origin;
   } else if (history.empty()) {
     u = solver_.sphere_guess(c);
   } else {
+    // Tangent predictor from the last solve's Jacobian where the solver has one for this
+    // point and control, else the secant through the last two points.
     u = history[0]->u;
-    if (history.size() > 1) {
-      const double c1 = solver_.control_value(c.kind, history[0]->u);
+    const double c1 = solver_.control_value(c.kind, history[0]->u);
+    Eigen::VectorXd du;
+    if (s_.tangent_predictor && solver_.tangent(c, history[0]->u, du)) {
+      u += du * (c.value - c1);
+    } else if (history.size() > 1) {
       const double c2 = solver_.control_value(c.kind, history[1]->u);
       if (std::abs(c1 - c2) > 1e-14) u += (history[0]->u - history[1]->u) * ((c.value - c1) / (c1 - c2));
     }
@@ -137,7 +143,7 @@ bool Tracer::find_zero_force(ControlKind kind, const CurvePoint& before, const C
   // far smaller than on the curve, so a small |F| can still leave z_cs(F = 0) off by more than
   // the deformations' accuracy needs (NUMERICS.md). Force scale: eqn (17b) at the end.
   const double d = 0.5 * s_.max_deformation;
-  const double fscale = 8.0 * std::sqrt(m_.bending.kb) * d + 4.0 * M_PI * d * d * d;
+  const double fscale = model::asymptotes::reissner_cubic_17b(m_.bending.kb, d);
   const double ftol = 1e-12 * fscale, ctol = 1e-12;
   root = std::abs(fa) < std::abs(fb) ? a : b;
   int side = 0;
@@ -452,7 +458,7 @@ bool Tracer::approach_repulsive(std::vector<CurvePoint>& approach) {
   // is 1e-4 of the Reissner force at the end of the curve, and halve the pole gap until the
   // cantilever passes z_cs_zero.
   const double c = -m_.cantilever.potential.A / (12.0 * M_PI);
-  const double f_end = 4.0 * std::sqrt(m_.bending.kb) * s_.max_deformation;
+  const double f_end = model::asymptotes::reissner_13b(m_.bending.kb, s_.max_deformation);
   double gap = std::sqrt(2.0 * M_PI * c / (1e-4 * f_end));
   std::string why;
   for (int k = 0; k < 200; ++k, gap *= 0.7) {

@@ -35,6 +35,7 @@ struct PathSettings {
   int points = 100;                     ///< target number of points on the contact branch
   int approach_steps = 8;
   int max_halvings = 8;
+  bool tangent_predictor = true;        ///< natural steps: the solver's tangent where it has one
   std::function<void(double fraction, const Observables&)> progress;
   /// Solvers for the blended models of the wall homotopy (walls that differ); without it such
   /// arrangements are approached by arclength from equal films, which rarely reaches contact.

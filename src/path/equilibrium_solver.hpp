@@ -73,6 +73,12 @@ class EquilibriumSolver {
   /// Moves the cantilever position unknown z_cs of u by dz (nothing else), so that a state can
   /// start a solve on a model whose tip places z_cs differently (path/wall_homotopy.hpp).
   virtual void shift_cantilever(Eigen::VectorXd& u, double dz) const = 0;
+  /// du/d(c.value) at u, the solution of the solver's last successful solve under c.kind, from
+  /// that solve's factorised Jacobian (the tangent predictor of natural continuation); false
+  /// where the solver has none for u and c.kind (the caller then extrapolates by secant).
+  virtual bool tangent(const Control& /*c*/, const Eigen::VectorXd& /*u*/, Eigen::VectorXd& /*du*/) const {
+    return false;
+  }
 };
 
 } // namespace afm::path

@@ -1,11 +1,17 @@
-// CVODES implementation of SegmentIntegrator: BDF, dense direct linear solver with the
-// problem's analytic Jacobian, forward sensitivities with an analytic sensitivity right-hand
-// side (ySdot_i = J yS_i + df/dparam_i), errors in the sensitivities controlled
-// (SUNDIALS-NOTES.md pitfalls 1 and 2). One CVODES memory per mode, re-initialised per segment.
+// CVODES implementation of SegmentIntegrator. Three CVODES memories, each re-initialised per
+// segment: states alone (residual passes), states with quadratures (observables), states with
+// forward sensitivities (Jacobian passes) with an analytic sensitivity right-hand side
+// (ySdot_i = J yS_i + df/dparam_i) and errors in the sensitivities controlled
+// (SUNDIALS-NOTES.md pitfalls 1 and 2). Adams-Moulton with fixed-point iteration is the
+// default: the shell equations are not stiff at the step sizes rtol = 1e-8 needs (their
+// fundamental solutions grow and decay like exp(+-s/l_B) over many steps), and BDF, limited to
+// order 5, takes 3-4x the steps (docs/benchmarks.md). BDF uses Newton with the dense direct
+// solver and the problem's analytic Jacobian.
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <stdexcept>
 
@@ -80,13 +86,14 @@ void error_cb(int, const char*, const char* function, char* msg, void* data) {
 /// RAII owner of one CVODES memory and everything attached to it.
 class CvodesMemory {
  public:
-  CvodesMemory(int n, int n_sens, int n_quad, const IntegratorSettings& set, Callbacks* cb)
+  CvodesMemory(int n, int n_sens, int n_quad, Multistep method, const IntegratorSettings& set, Callbacks* cb)
       : n_(n), ns_(n_sens), nq_(n_quad) {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     y_ = N_VNew_Serial(n, ctx_);
     atol_ = N_VNew_Serial(n, ctx_);
     N_VConst(0.0, y_);
-    mem_ = CVodeCreate(CV_BDF, ctx_);
+    const bool adams = method == Multistep::Adams;
+    mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
     check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
     for (int i = 0; i < n; ++i)
       NV_Ith_S(atol_, i) = set.atol.empty() ? set.rtol : set.atol[static_cast<size_t>(i)];
@@ -94,15 +101,25 @@ class CvodesMemory {
     check(CVodeSetUserData(mem_, cb), "CVodeSetUserData");
     check(CVodeSetErrHandlerFn(mem_, error_cb, cb), "CVodeSetErrHandlerFn");
     check(CVodeSetMaxNumSteps(mem_, set.max_steps), "CVodeSetMaxNumSteps");
-    A_ = SUNDenseMatrix(n, n, ctx_);
-    LS_ = SUNLinSol_Dense(y_, A_, ctx_);
-    check(CVodeSetLinearSolver(mem_, LS_, A_), "CVodeSetLinearSolver");
-    check(CVodeSetJacFn(mem_, jac_cb), "CVodeSetJacFn");
+    if (set.max_order > 0) check(CVodeSetMaxOrd(mem_, set.max_order), "CVodeSetMaxOrd");
+    if (adams) {
+      NLS_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
+      check(CVodeSetNonlinearSolver(mem_, NLS_), "CVodeSetNonlinearSolver");
+    } else {
+      A_ = SUNDenseMatrix(n, n, ctx_);
+      LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+      check(CVodeSetLinearSolver(mem_, LS_, A_), "CVodeSetLinearSolver");
+      check(CVodeSetJacFn(mem_, jac_cb), "CVodeSetJacFn");
+    }
     if (ns_ > 0) {
       yS_ = N_VCloneVectorArray(ns_, y_);
       abstolS_ = N_VCloneVectorArray(ns_, y_);
       for (int k = 0; k < ns_; ++k) N_VConst(0.0, yS_[k]);
       check(CVodeSensInit(mem_, ns_, CV_SIMULTANEOUS, sens_cb, yS_), "CVodeSensInit");
+      if (adams) {
+        NLSsens_ = SUNNonlinSol_FixedPointSens(ns_ + 1, y_, 0, ctx_);
+        check(CVodeSetNonlinearSolverSensSim(mem_, NLSsens_), "CVodeSetNonlinearSolverSensSim");
+      }
       // d y_i / d x_k is of size atol_i / atol_k: scale the sensitivity tolerances so.
       for (int k = 0; k < ns_; ++k)
         for (int i = 0; i < n; ++i)
@@ -123,8 +140,10 @@ class CvodesMemory {
     if (abstolS_) N_VDestroyVectorArray(abstolS_, ns_);
     if (yQ_) N_VDestroy(yQ_);
     CVodeFree(&mem_);
-    SUNLinSolFree(LS_);
-    SUNMatDestroy(A_);
+    if (NLS_) SUNNonlinSolFree(NLS_);
+    if (NLSsens_) SUNNonlinSolFree(NLSsens_);
+    if (LS_) SUNLinSolFree(LS_);
+    if (A_) SUNMatDestroy(A_);
     N_VDestroy(y_);
     N_VDestroy(atol_);
     SUNContext_Free(&ctx_);
@@ -152,7 +171,30 @@ class CvodesMemory {
   N_Vector* abstolS_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver LS_ = nullptr;
+  SUNNonlinearSolver NLS_ = nullptr, NLSsens_ = nullptr;
 };
+
+/// CVODES's flag -> SegmentResult status. The model's domain exits are recoverable: CVODES
+/// returns them, after its own retries, as the repeated or unrecoverable recoverable-failure
+/// flags; step-count, error-test and convergence failures mean the segment's start is far from
+/// a solution, which Newton can back off from too. A right-hand side that returned < 0, or a
+/// set-up error, is fatal.
+int status_of(int flag) {
+  switch (flag) {
+    case CV_RHSFUNC_FAIL:
+    case CV_SRHSFUNC_FAIL:
+    case CV_QRHSFUNC_FAIL:
+    case CV_MEM_NULL:
+    case CV_ILL_INPUT:
+    case CV_NO_MALLOC:
+    case CV_NO_SENS:
+    case CV_NO_QUAD:
+    case CV_MEM_FAIL:
+      return -1;
+    default:
+      return flag < 0 ? 1 : 0;
+  }
+}
 
 class CvodesIntegrator final : public SegmentIntegrator {
  public:
@@ -164,7 +206,7 @@ class CvodesIntegrator final : public SegmentIntegrator {
     const int n = p.n_states(), ns = n + p.n_params();
     prepare(p);
     if (!sens_ || sens_->n() != n || sens_->ns() != ns)
-      sens_ = std::make_unique<CvodesMemory>(n, ns, 0, settings_, &cb_);
+      sens_ = std::make_unique<CvodesMemory>(n, ns, 0, settings_.sensitivity_method, settings_, &cb_);
     CvodesMemory& m = *sens_;
     for (int i = 0; i < n; ++i) NV_Ith_S(m.y(), i) = y0[i];
     for (int k = 0; k < ns; ++k) {
@@ -180,7 +222,7 @@ class CvodesIntegrator final : public SegmentIntegrator {
     long steps = 0;
     CVodeGetNumSteps(m.mem(), &steps);
     res.steps = steps;
-    if (flag < 0) return fail(res, flag == CV_RHSFUNC_FAIL || flag == CV_CONV_FAILURE ? 1 : flag, t, cb_.last_error);
+    if (flag < 0) return fail(res, status_of(flag), t, cb_.last_error);
     CVodeGetSens(m.mem(), &t, m.yS());
     y_end.resize(n);
     Phi.resize(n, ns);
@@ -190,13 +232,35 @@ class CvodesIntegrator final : public SegmentIntegrator {
     return res;
   }
 
+  SegmentResult integrate_state(const SegmentProblem& p, double s_a, double s_b, const Eigen::VectorXd& y0,
+                                Eigen::VectorXd& y_end) override {
+    const int n = p.n_states();
+    prepare(p);
+    if (!state_ || state_->n() != n)
+      state_ = std::make_unique<CvodesMemory>(n, 0, 0, settings_.state_method, residual_settings(), &cb_);
+    CvodesMemory& m = *state_;
+    for (int i = 0; i < n; ++i) NV_Ith_S(m.y(), i) = y0[i];
+    SegmentResult res;
+    if (CVodeReInit(m.mem(), s_a, m.y()) < 0) return fail(res, -1, s_a, "CVODES re-initialisation failed");
+    CVodeSetStopTime(m.mem(), s_b);
+    sunrealtype t = s_a;
+    const int flag = CVode(m.mem(), s_b, m.y(), &t, CV_NORMAL);
+    long steps = 0;
+    CVodeGetNumSteps(m.mem(), &steps);
+    res.steps = steps;
+    if (flag < 0) return fail(res, status_of(flag), t, cb_.last_error);
+    y_end.resize(n);
+    for (int i = 0; i < n; ++i) y_end[i] = NV_Ith_S(m.y(), i);
+    return res;
+  }
+
   SegmentResult integrate_observe(const SegmentProblem& p, double s_a, double s_b,
                                   const Eigen::VectorXd& y0, const std::vector<double>& samples,
                                   Eigen::MatrixXd& states, Eigen::VectorXd& q) override {
     const int n = p.n_states(), nq = p.n_quadratures();
     prepare(p);
     if (!obs_ || obs_->n() != n || obs_->nq() != nq)
-      obs_ = std::make_unique<CvodesMemory>(n, 0, nq, settings_, &cb_);
+      obs_ = std::make_unique<CvodesMemory>(n, 0, nq, settings_.state_method, residual_settings(), &cb_);
     CvodesMemory& m = *obs_;
     for (int i = 0; i < n; ++i) NV_Ith_S(m.y(), i) = y0[i];
     N_VConst(0.0, m.yQ());
@@ -211,7 +275,7 @@ class CvodesIntegrator final : public SegmentIntegrator {
       const double tout = j < samples.size() ? samples[j] : s_b;
       if (dir * (tout - t) > 0) {
         const int flag = CVode(m.mem(), tout, m.y(), &t, CV_NORMAL);
-        if (flag < 0) return fail(res, flag == CV_RHSFUNC_FAIL ? 1 : flag, t, cb_.last_error);
+        if (flag < 0) return fail(res, status_of(flag), t, cb_.last_error);
       }
       if (j < samples.size())
         for (int i = 0; i < n; ++i) states(static_cast<Eigen::Index>(j), i) = NV_Ith_S(m.y(), i);
@@ -239,9 +303,18 @@ class CvodesIntegrator final : public SegmentIntegrator {
     return r;
   }
 
+  /// The tolerances of the passes without sensitivities (residuals, observables): tighter than
+  /// the Jacobian pass's by state_tolerance_ratio.
+  IntegratorSettings residual_settings() const {
+    IntegratorSettings r = settings_;
+    r.rtol *= settings_.state_tolerance_ratio;
+    for (double& a : r.atol) a *= settings_.state_tolerance_ratio;
+    return r;
+  }
+
   IntegratorSettings settings_;
   Callbacks cb_;
-  std::unique_ptr<CvodesMemory> sens_, obs_;
+  std::unique_ptr<CvodesMemory> state_, sens_, obs_;
 };
 
 } // namespace

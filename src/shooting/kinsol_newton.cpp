@@ -2,7 +2,7 @@
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -12,29 +12,32 @@
 namespace afm::shooting {
 namespace {
 
-/// The residual and its Jacobian come from one integration pass; KINSOL asks for them in two
-/// calls, so the Jacobian of the last residual evaluation is kept.
+/// What KINSOL's callbacks reach through user_data (and the linear solver's content).
 struct Bridge {
-  const ResidualFunction* fn = nullptr;
-  Eigen::VectorXd u_cached, F_cached;
-  Eigen::MatrixXd J_cached;
-  bool have_cache = false;
+  NewtonSystem* sys = nullptr;
+  NewtonFactorisation* factors = nullptr;
+  NewtonReport* report = nullptr;
+  bool allow_stale = false; ///< the first set-up of this attempt may use cached data
+  Eigen::VectorXd x, F;     ///< the last residual evaluation
+  bool have_F = false;
+  Eigen::MatrixXd J;
   std::string last_error;
-  int evaluations = 0;
 };
+
+Eigen::Map<const Eigen::VectorXd> view(N_Vector v) {
+  return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
+}
 
 int residual_cb(N_Vector u, N_Vector f, void* data) {
   auto* b = static_cast<Bridge*>(data);
   try {
-    const auto n = static_cast<Eigen::Index>(N_VGetLength(u));
-    Eigen::Map<const Eigen::VectorXd> uv(N_VGetArrayPointer(u), n);
-    b->u_cached = uv;
-    const int st = (*b->fn)(b->u_cached, b->F_cached, &b->J_cached);
-    ++b->evaluations;
-    b->have_cache = (st == 0);
+    b->x = view(u);
+    const int st = b->sys->residual(b->x, b->F);
+    if (b->report) ++b->report->residuals;
+    b->have_F = (st == 0);
     if (st != 0) return st;
-    if (!b->F_cached.allFinite()) return 1;
-    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), n) = b->F_cached;
+    if (!b->F.allFinite()) return 1;
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), b->F.size()) = b->F;
     return 0;
   } catch (const std::exception& e) {
     b->last_error = e.what();
@@ -44,25 +47,44 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
   }
 }
 
-int jacobian_cb(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
+/// KINSOL's Jacobian call: forms the Jacobian (fresh or from cached data) and factorises it
+/// into the bridge's factorisation; the dense SUNMatrix KINSOL hands over stays unused.
+int jacobian_cb(N_Vector u, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector) {
   auto* b = static_cast<Bridge*>(data);
   try {
-    const auto n = static_cast<Eigen::Index>(N_VGetLength(u));
-    Eigen::Map<const Eigen::VectorXd> uv(N_VGetArrayPointer(u), n);
-    if (!b->have_cache || (uv - b->u_cached).cwiseAbs().maxCoeff() != 0.0) {
-      b->u_cached = uv;
-      const int st = (*b->fn)(b->u_cached, b->F_cached, &b->J_cached);
-      b->have_cache = (st == 0);
-      if (st != 0) return st;
-    }
-    for (Eigen::Index j = 0; j < n; ++j) {
-      sunrealtype* col = SUNDenseMatrix_Column(J, j);
-      for (Eigen::Index i = 0; i < n; ++i) col[i] = b->J_cached(i, j);
-    }
-    return 0;
+    const bool fresh = !(b->allow_stale && b->sys->has_cached_jacobian());
+    b->allow_stale = false;
+    const Eigen::VectorXd x = view(u);
+    if (int st = b->sys->jacobian(x, fresh, b->J)) return st;
+    if (b->report) ++(fresh ? b->report->jacobians : b->report->stale_jacobians);
+    if (!b->J.allFinite()) return 1;
+    NewtonFactorisation& fz = *b->factors;
+    fz.lu.compute(b->J);
+    fz.x = x;
+    fz.fresh = fresh;
+    fz.valid = std::isfinite(fz.lu.rcond()) && fz.lu.rcond() > 1e-18;
+    return fz.valid ? 0 : 1;
+  } catch (const std::exception& e) {
+    b->last_error = e.what();
+    return -1;
   } catch (...) {
     return -1;
   }
+}
+
+// The linear solver: the factorisation made in jacobian_cb, applied.
+SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+int ls_setup(SUNLinearSolver, SUNMatrix) { return 0; }
+int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  auto* br = static_cast<Bridge*>(S->content);
+  if (!br->factors->valid) return SUNLS_PACKAGE_FAIL_REC;
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), N_VGetLength(x)) = br->factors->lu.solve(view(b));
+  return SUNLS_SUCCESS;
+}
+int ls_free(SUNLinearSolver S) {
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return 0;
 }
 
 void error_cb(int, const char*, const char* function, char* msg, void* data) {
@@ -91,48 +113,71 @@ std::string fmt(double x) {
   return b;
 }
 
-} // namespace
+struct Attempt {
+  int strategy = KIN_NONE;
+  int max_iterations = 12;
+  int setup_interval = 1; ///< KINSetMaxSetupCalls
+  bool stale_start = false;
+};
 
-/// One KINSOL run with the given global strategy (KIN_NONE: full Newton steps; KIN_LINESEARCH).
-static path::SolveSummary kinsol_attempt(const ResidualFunction& fn, Eigen::VectorXd& u, const NewtonSettings& s,
-                                  int strategy, int max_iterations) {
+/// One KINSOL run.
+path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const NewtonSettings& s, const Attempt& a,
+                                  NewtonFactorisation& factors, NewtonReport* report) {
   path::SolveSummary out;
-  const auto n = static_cast<sunindextype>(u.size());
+  const auto n = static_cast<sunindextype>(x.size());
   Bridge bridge;
-  bridge.fn = &fn;
+  bridge.sys = &sys;
+  bridge.factors = &factors;
+  bridge.report = report;
+  bridge.allow_stale = a.stale_start;
   KinsolHandles h;
-  SUNContext_Create(nullptr, &h.ctx);
+  if (SUNContext_Create(nullptr, &h.ctx) != 0) {
+    out.message = "SUNContext_Create failed";
+    return out;
+  }
   h.u = N_VNew_Serial(n, h.ctx);
   h.scale = N_VNew_Serial(n, h.ctx);
   N_VConst(1.0, h.scale);
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(h.u), u.size()) = u;
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(h.u), x.size()) = x;
   h.mem = KINCreate(h.ctx);
-  KINInit(h.mem, residual_cb, h.u);
+  h.A = SUNDenseMatrix(n, n, h.ctx);
+  h.LS = SUNLinSolNewEmpty(h.ctx);
+  if (!h.mem || !h.A || !h.LS || KINInit(h.mem, residual_cb, h.u) != KIN_SUCCESS) {
+    out.message = "KINSOL set-up failed";
+    return out;
+  }
+  h.LS->content = &bridge;
+  h.LS->ops->gettype = ls_type;
+  h.LS->ops->setup = ls_setup;
+  h.LS->ops->solve = ls_solve;
+  h.LS->ops->free = ls_free;
   KINSetUserData(h.mem, &bridge);
   KINSetErrHandlerFn(h.mem, error_cb, &bridge);
   KINSetInfoHandlerFn(h.mem, nullptr, nullptr);
-  h.A = SUNDenseMatrix(n, n, h.ctx);
-  h.LS = SUNLinSol_Dense(h.u, h.A, h.ctx);
   KINSetLinearSolver(h.mem, h.LS, h.A);
   KINSetJacFn(h.mem, jacobian_cb);
-  KINSetMaxSetupCalls(h.mem, 1);           // a fresh Jacobian every iteration
+  KINSetMaxSetupCalls(h.mem, a.setup_interval);
+  // Residual monitoring at every iteration: a fresh Jacobian as soon as an iteration reduces
+  // ||F|| by less than 10 % (KINSOL's omega_max 0.9 while ||F|| >> fnormtol). With monitoring
+  // off, KINSOL would set up the Jacobian at every iteration whatever the interval.
   KINSetMaxSubSetupCalls(h.mem, 1);
   KINSetMaxNewtonStep(h.mem, s.max_newton_step);
   KINSetFuncNormTol(h.mem, s.fnormtol);
   KINSetScaledStepTol(h.mem, s.scsteptol);
-  KINSetNumMaxIters(h.mem, max_iterations);
-  const int flag = KINSol(h.mem, h.u, strategy, h.scale, h.scale);
+  KINSetNumMaxIters(h.mem, a.max_iterations);
+  const int flag = KINSol(h.mem, h.u, a.strategy, h.scale, h.scale);
 
   long iters = 0;
   sunrealtype fnorm = 0;
   KINGetNumNonlinSolvIters(h.mem, &iters);
   KINGetFuncNorm(h.mem, &fnorm);
   out.iterations = static_cast<int>(iters);
-  Eigen::VectorXd sol = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(h.u), u.size());
+  const Eigen::VectorXd sol = view(h.u);
   // The residual max-norm at the returned point decides, whatever the flag says.
-  const double rmax = bridge.have_cache && (sol - bridge.u_cached).cwiseAbs().maxCoeff() == 0.0
-                          ? bridge.F_cached.cwiseAbs().maxCoeff()
-                          : fnorm;
+  const double rmax =
+      bridge.have_F && bridge.x.size() == sol.size() && (sol - bridge.x).cwiseAbs().maxCoeff() == 0.0
+          ? bridge.F.cwiseAbs().maxCoeff()
+          : fnorm;
   out.residual = rmax;
   // KINSOL can stop with "step too small" or a failed line search at a point whose residual
   // already meets the tolerance within a factor 10 (a start that was converged to begin
@@ -141,7 +186,7 @@ static path::SolveSummary kinsol_attempt(const ResidualFunction& fn, Eigen::Vect
       (flag == KIN_LINESEARCH_NONCONV || flag == KIN_STEP_LT_STPTOL || flag == KIN_MAXITER_REACHED);
   out.ok = (flag >= 0 || stalled_converged) && std::isfinite(rmax) && rmax <= 10.0 * s.fnormtol && sol.allFinite();
   if (out.ok) {
-    u = sol;
+    x = sol;
     out.message = "converged";
   } else {
     out.message = "KINSOL flag " + std::to_string(flag) + " after " + std::to_string(iters) +
@@ -151,24 +196,47 @@ static path::SolveSummary kinsol_attempt(const ResidualFunction& fn, Eigen::Vect
   return out;
 }
 
-path::SolveSummary kinsol_solve(const ResidualFunction& fn, Eigen::VectorXd& u, const NewtonSettings& s) {
-  // Full Newton steps first: the line search's merit ||F||_2 rises on the first step of many
-  // continuation steps (the matching residuals jump before they fall) and its backtracking
-  // then costs 5-10x the iterations. Only when full steps fail, the line search, from the
-  // same guess.
-  if (s.full_steps_first) {
-    Eigen::VectorXd trial = u;
-    path::SolveSummary full = kinsol_attempt(fn, trial, s, KIN_NONE, std::min(s.max_iterations, s.full_step_iterations));
-    if (full.ok) {
-      u = trial;
-      return full;
+} // namespace
+
+path::SolveSummary kinsol_solve(NewtonSystem& sys, Eigen::VectorXd& x, const NewtonSettings& s,
+                                NewtonFactorisation& factors, NewtonReport* report) {
+  int spent = 0;
+  std::string before;
+  // 1. Modified Newton from cached data: on a continuation step the segment propagators of the
+  //    previous point are close to this point's, and a residual pass costs a tenth of a
+  //    Jacobian pass.
+  if (s.reuse_jacobian && sys.has_cached_jacobian()) {
+    Eigen::VectorXd trial = x;
+    const Attempt a{KIN_NONE, s.reuse_iterations, s.reuse_setup_interval, true};
+    path::SolveSummary r = kinsol_attempt(sys, trial, s, a, factors, report);
+    if (r.ok) {
+      x = trial;
+      return r;
     }
-    path::SolveSummary ls = kinsol_attempt(fn, u, s, KIN_LINESEARCH, s.max_iterations);
-    ls.iterations += full.iterations;
-    if (!ls.ok) ls.message += "; full Newton steps before: " + full.message;
-    return ls;
+    spent += r.iterations;
+    before = "; modified Newton before: " + r.message;
   }
-  return kinsol_attempt(fn, u, s, KIN_LINESEARCH, s.max_iterations);
+  // 2. Full Newton steps: the line search's merit ||F||_2 rises on the first step of many
+  //    continuation steps (the matching residuals jump before they fall) and its backtracking
+  //    then costs 5-10x the iterations.
+  if (s.full_steps_first) {
+    Eigen::VectorXd trial = x;
+    const Attempt a{KIN_NONE, std::min(s.max_iterations, s.full_step_iterations), 1, false};
+    path::SolveSummary r = kinsol_attempt(sys, trial, s, a, factors, report);
+    r.iterations += spent;
+    if (r.ok) {
+      x = trial;
+      return r;
+    }
+    spent = r.iterations;
+    before += "; full Newton steps before: " + r.message;
+  }
+  // 3. The line search, from the same guess.
+  const Attempt a{KIN_LINESEARCH, s.max_iterations, 1, false};
+  path::SolveSummary r = kinsol_attempt(sys, x, s, a, factors, report);
+  r.iterations += spent;
+  if (!r.ok) r.message += before;
+  return r;
 }
 
 } // namespace afm::shooting

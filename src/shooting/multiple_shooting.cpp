@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "shooting/pole_series.hpp"
@@ -53,6 +54,7 @@ ShootingSolver::ShootingSolver(const model::Model& m, ShootingSettings s)
   is.rtol = set_.rtol;
   is.atol.resize(N_STATES);
   for (int i = 0; i < N_STATES; ++i) is.atol[static_cast<size_t>(i)] = set_.rtol * sigma_y_(i);
+  is.state_tolerance_ratio = set_.residual_tolerance_ratio;
   integrator_ = make_integrator(set_.integrator, is);
   // Newton cannot resolve the residual below the integration error: tie the two.
   set_.newton.fnormtol = std::max(set_.newton.fnormtol, set_.rtol);
@@ -219,25 +221,40 @@ void ShootingSolver::end_conditions(const path::Control& c, const Eigen::VectorX
   }
 }
 
-int ShootingSolver::residual(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F,
-                             Eigen::MatrixXd* J) {
+int ShootingSolver::evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F,
+                             Eigen::MatrixXd* J, bool fresh) {
   F.setZero(n_);
   if (J) J->setZero(n_, n_);
   const double p = u(G_P), zcs = u(G_ZCS);
   if (!(u(G_LAM0) > 0.0) || (full_ && !(u(G_LAMS) > 0.0))) return 1;
   system_.set_parameters(p, zcs);
   const int N = n_segments();
-  Eigen::MatrixXd dstart, Phi, dend;
+  if (J && !fresh && !have_propagators_) fresh = true;
+  const bool sensitivities = J && fresh;
+  const bool reuse_pass = J && !fresh && pass_u_.size() == u.size() && (pass_u_ - u).cwiseAbs().maxCoeff() == 0.0;
+  if (sensitivities) propagators_.resize(static_cast<size_t>(N));
+  if (!J) pass_end_.resize(static_cast<size_t>(N));
+  Eigen::MatrixXd dstart, dend;
   Eigen::VectorXd y_end;
   for (int k = 0; k < N; ++k) {
+    const auto ks = static_cast<size_t>(k);
     // pole to pole: the last segment runs backward from the south-pole start to node N-1
     const bool backward = full_ && k == N - 1;
     const Eigen::VectorXd y0 = backward ? south_state(u, J ? &dstart : nullptr) : start_state(u, k, J ? &dstart : nullptr);
-    const double s_from = nodes_[static_cast<size_t>(backward ? k + 1 : k)];
-    const double s_to = nodes_[static_cast<size_t>(backward ? k : k + 1)];
-    const SegmentResult r = integrator_->integrate_sensitivities(system_, s_from, s_to, y0, y_end, Phi);
-    if (r.status != 0) return r.status > 0 ? 1 : -1;
+    const double s_from = nodes_[backward ? ks + 1 : ks];
+    const double s_to = nodes_[backward ? ks : ks + 1];
+    SegmentResult r;
+    if (sensitivities) r = integrator_->integrate_sensitivities(system_, s_from, s_to, y0, y_end, propagators_[ks]);
+    else if (reuse_pass) y_end = pass_end_[ks];
+    else r = integrator_->integrate_state(system_, s_from, s_to, y0, y_end);
+    if (r.status != 0) {
+      if (sensitivities) have_propagators_ = false;
+      if (!J) pass_u_.resize(0);
+      return r.status > 0 ? 1 : -1;
+    }
+    if (!J) pass_end_[ks] = y_end;
     if (J) {
+      const Eigen::MatrixXd& Phi = propagators_[ks];
       dend = Phi.leftCols(N_STATES) * dstart;
       dend.col(G_P) += Phi.col(N_STATES + P_OVER);
       dend.col(G_ZCS) += Phi.col(N_STATES + ZCS);
@@ -253,6 +270,8 @@ int ShootingSolver::residual(const path::Control& c, const Eigen::VectorXd& u, E
     }
     end_conditions(c, u, y_end, J ? &dend : nullptr, N_STATES * k, F, J);
   }
+  if (sensitivities) have_propagators_ = true;
+  if (!J) pass_u_ = u;
   // Row scaling by rho, column scaling by sigma_u: the Newton variables are u / sigma_u.
   F = F.cwiseQuotient(rho_);
   if (J) {
@@ -261,6 +280,44 @@ int ShootingSolver::residual(const path::Control& c, const Eigen::VectorXd& u, E
   }
   return 0;
 }
+
+namespace {
+/// The shooting equations at one control, in Newton's scaled unknowns x = u / sigma. In the
+/// fast mode residuals integrate the states alone and Jacobians may be assembled from kept
+/// propagators; in the accurate mode every residual is a Jacobian pass (its states integrated
+/// under the sensitivities' error control too) and the Jacobian comes with it.
+class ShootingEquations final : public NewtonSystem {
+ public:
+  using Evaluate = std::function<int(const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::MatrixXd*, bool)>;
+  ShootingEquations(Evaluate f, const Eigen::VectorXd& sigma, const bool& cached, bool accurate)
+      : f_(std::move(f)), sigma_(sigma), cached_(cached), accurate_(accurate) {}
+  int residual(const Eigen::VectorXd& x, Eigen::VectorXd& F) override {
+    if (!accurate_) return f_(x.cwiseProduct(sigma_), F, nullptr, true);
+    const int st = f_(x.cwiseProduct(sigma_), F, &J_, true);
+    x_ = x;
+    have_J_ = st == 0;
+    return st;
+  }
+  int jacobian(const Eigen::VectorXd& x, bool fresh, Eigen::MatrixXd& J) override {
+    if (accurate_ && have_J_ && x_.size() == x.size() && (x_ - x).cwiseAbs().maxCoeff() == 0.0) {
+      J = J_;
+      return 0;
+    }
+    Eigen::VectorXd F;
+    return f_(x.cwiseProduct(sigma_), F, &J, fresh || accurate_);
+  }
+  bool has_cached_jacobian() const override { return cached_ && !accurate_; }
+
+ private:
+  Evaluate f_;
+  const Eigen::VectorXd& sigma_;
+  const bool& cached_;
+  bool accurate_;
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd J_;
+  bool have_J_ = false;
+};
+} // namespace
 
 path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd& u) {
   const double Rc = m_.cantilever.apex_offset();
@@ -276,13 +333,55 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     bad.message = "arclength control needs an origin and a non-zero direction of " + std::to_string(n_) + " unknowns";
     return bad;
   }
-  Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
-  ResidualFunction fn = [&](const Eigen::VectorXd& xs, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
-    return residual(c, xs.cwiseProduct(sigma_u_), F, J);
+  auto evaluate_at = [&](const Eigen::VectorXd& us, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh) {
+    return evaluate(c, us, F, J, fresh);
   };
-  path::SolveSummary s = kinsol_solve(fn, x, set_.newton);
-  if (s.ok) u = x.cwiseProduct(sigma_u_);
+  // The fast mode first; where it fails, the accurate mode from the same guess. A residual pass
+  // is accurate to its own tolerance times the growth of errors across a segment (thin shells:
+  // 1e2-1e3), and Newton stalls where that exceeds its tolerance; after a few such rescues the
+  // solver stays accurate.
+  Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
+  NewtonFactorisation fz;
+  path::SolveSummary s;
+  if (!always_accurate_) {
+    ShootingEquations fast(evaluate_at, sigma_u_, have_propagators_, false);
+    s = kinsol_solve(fast, x, set_.newton, fz, &work_);
+  }
+  if (!s.ok) {
+    const std::string fast_message = s.message;
+    const int fast_iterations = s.iterations;
+    x = u.cwiseQuotient(sigma_u_);
+    ShootingEquations accurate(evaluate_at, sigma_u_, have_propagators_, true);
+    NewtonSettings ns = set_.newton;
+    ns.reuse_jacobian = false;
+    s = kinsol_solve(accurate, x, ns, fz, &work_);
+    s.iterations += fast_iterations;
+    if (s.ok && !always_accurate_) {
+      ++work_.accurate_rescues;
+      if (work_.accurate_rescues >= set_.accurate_after_rescues) always_accurate_ = true;
+    }
+    if (!s.ok && !always_accurate_) s.message += "; residuals of the states alone before: " + fast_message;
+  }
+  if (s.ok) {
+    u = x.cwiseProduct(sigma_u_);
+    factors_ = std::move(fz);
+    factors_kind_ = c.kind;
+    factors_u_ = u;
+  }
   return s;
+}
+
+bool ShootingSolver::tangent(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& du) const {
+  // At a solution, F(x(c), c) = 0 with only the control row depending on c, through
+  // (g(u) - c) / rho: dx/dc = J^-1 e_control / rho_control (the implicit-function theorem),
+  // from the converged solve's factorisation.
+  if (!factors_.valid || c.kind == path::ControlKind::Arclength || factors_kind_ != c.kind ||
+      factors_u_.size() != u.size() || (factors_u_ - u).cwiseAbs().maxCoeff() != 0.0)
+    return false;
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n_);
+  e(n_ - 1) = 1.0 / rho_(n_ - 1);
+  du = factors_.lu.solve(e).cwiseProduct(sigma_u_);
+  return du.allFinite();
 }
 
 ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {

@@ -11,7 +11,11 @@
 // (z_cs, pole gap or pole height); the segment states are matched across the nodes.
 //
 // Unknowns u = (z_N, lambda_N, K_N, p, z_cs, [z_S, lambda_S, K_S], Y_1, ..., Y_{N-1}).
-// The segment Jacobians come from forward sensitivities; KINSOL solves the matching.
+// Residual evaluations integrate the states alone; the segment propagators (the Jacobians of
+// each segment's end state with respect to its start and the parameters) come from forward
+// sensitivities only when Newton asks for a fresh Jacobian, and are kept, so that later
+// Jacobians can be assembled from them at new points (modified Newton, kinsol_newton.hpp).
+#include <algorithm>
 #include <memory>
 #include <vector>
 #include "model/model.hpp"
@@ -32,6 +36,13 @@ struct ShootingSettings {
   NewtonSettings newton;
   int samples_per_segment = 24;      ///< for profiles and contact measures
   bool force_pole_to_pole = false;   ///< solve pole to pole even when the walls are symmetric
+  /// Residual passes: tolerances relative to rtol (IntegratorSettings::state_tolerance_ratio).
+  /// A state integrated alone is off by ~1e3 rtol on thin shells where the Jacobian pass, whose
+  /// steps the sensitivities' error control shortens, is within rtol (test_newton_reuse).
+  double residual_tolerance_ratio = 1e-3;
+  /// Solves that needed the accurate mode (residuals from Jacobian passes) before the solver
+  /// keeps to it.
+  int accurate_after_rescues = 3;
 };
 
 class ShootingSolver final : public path::EquilibriumSolver {
@@ -44,14 +55,25 @@ class ShootingSolver final : public path::EquilibriumSolver {
   path::Profile profile(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
   void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(G_ZCS) += dz; }
+  bool tangent(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& du) const override;
+  /// Newton's settings as used (the tolerance tied to the integration's, see the constructor).
+  const NewtonSettings& newton_settings() const { return set_.newton; }
+  void set_newton_settings(const NewtonSettings& n) {
+    set_.newton = n;
+    set_.newton.fnormtol = std::max(n.fnormtol, set_.rtol);
+  }
+  /// Counts of the work done so far (Jacobian passes, assembled Jacobians, residual passes).
+  const NewtonReport& work() const { return work_; }
 
   const std::vector<double>& nodes() const { return nodes_; }
   bool pole_to_pole() const { return full_; }
   int n_unknowns() const { return n_; }
   /// Scales sigma of the unknowns: the Newton variables are u / sigma.
   const Eigen::VectorXd& unknown_scales() const { return sigma_u_; }
-  /// Scaled residual (and Jacobian) at physical unknowns u; exposed for tests.
-  int residual(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J);
+  /// Scaled residual (and its exact Jacobian) at physical unknowns u; exposed for tests.
+  int residual(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+    return evaluate(c, u, F, J, true);
+  }
 
  private:
   enum Global { G_ZP = 0, G_LAM0, G_K0, G_P, G_ZCS, G_ZS, G_LAMS, G_KS };
@@ -65,6 +87,9 @@ class ShootingSolver final : public path::EquilibriumSolver {
   /// Total enclosed volume from the last segment's end state (and its row of derivatives).
   double total_volume(const Eigen::VectorXd& u, const Eigen::VectorXd& y_end, const Eigen::MatrixXd* dend,
                       Eigen::RowVectorXd* dV) const;
+  /// The residual (and with J the Jacobian: from fresh sensitivities, or else assembled from
+  /// the kept propagators with this point's start conditions and end rows).
+  int evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh);
   struct Pass { Eigen::MatrixXd samples; std::vector<double> s; Eigen::VectorXd q, y_end; bool ok; std::string why; };
   Pass integrate_all(const Eigen::VectorXd& u);
 
@@ -78,6 +103,15 @@ class ShootingSolver final : public path::EquilibriumSolver {
   double tension_scale_ = 1e-3;
   ShellSystem system_;
   std::unique_ptr<SegmentIntegrator> integrator_;
+  std::vector<Eigen::MatrixXd> propagators_;    ///< per segment, from the last Jacobian pass
+  bool have_propagators_ = false;
+  Eigen::VectorXd pass_u_;                      ///< the last residual pass: its u and end states
+  std::vector<Eigen::VectorXd> pass_end_;
+  NewtonFactorisation factors_;                 ///< of the last converged solve
+  path::ControlKind factors_kind_ = path::ControlKind::CantileverPosition;
+  Eigen::VectorXd factors_u_;
+  NewtonReport work_;
+  bool always_accurate_ = false;
 };
 
 } // namespace afm::shooting

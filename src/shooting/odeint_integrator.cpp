@@ -67,6 +67,25 @@ class OdeintIntegrator final : public SegmentIntegrator {
     return res;
   }
 
+  SegmentResult integrate_state(const SegmentProblem& p, double s_a, double s_b, const Eigen::VectorXd& y0,
+                                Eigen::VectorXd& y_end) override {
+    const int n = p.n_states();
+    scales(p);
+    State x(static_cast<size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] = y0[i] / sigma_[i];
+    Eigen::VectorXd y(n), f(n);
+    auto rhs = [&](const State& xs, State& dx, double s) {
+      for (int i = 0; i < n; ++i) y[i] = sigma_[i] * xs[static_cast<size_t>(i)];
+      if (int st = p.rhs(s, y.data(), f.data())) throw DomainExit{st, s};
+      for (int i = 0; i < n; ++i) dx[static_cast<size_t>(i)] = f[i] / sigma_[i];
+    };
+    SegmentResult res;
+    if (!run(rhs, x, s_a, s_b, res)) return res;
+    y_end.resize(n);
+    for (int i = 0; i < n; ++i) y_end[i] = sigma_[i] * x[static_cast<size_t>(i)];
+    return res;
+  }
+
   SegmentResult integrate_observe(const SegmentProblem& p, double s_a, double s_b,
                                   const Eigen::VectorXd& y0, const std::vector<double>& samples,
                                   Eigen::MatrixXd& states, Eigen::VectorXd& q) override {
@@ -108,14 +127,24 @@ class OdeintIntegrator final : public SegmentIntegrator {
       sigma_[i] = set_.atol.empty() ? 1.0 : set_.atol[static_cast<size_t>(i)] / set_.rtol;
   }
 
+  /// Adaptive steps from s_a to s_b (exactly), at most max_steps accepted or rejected trials.
   template <class Rhs>
   bool run(Rhs& rhs, State& x, double s_a, double s_b, SegmentResult& res) {
     auto stepper = odeint::make_controlled(set_.rtol, set_.rtol, odeint::runge_kutta_fehlberg78<State>());
-    const double h0 = std::copysign(std::min(1e-3, 0.1 * std::abs(s_b - s_a)), s_b - s_a);
+    const double dir = s_b >= s_a ? 1.0 : -1.0;
+    double s = s_a, h = dir * std::min(1e-3, 0.1 * std::abs(s_b - s_a));
     try {
-      odeint::max_step_checker checker(static_cast<int>(std::min<long>(set_.max_steps, 1000000)));
-      res.steps += static_cast<long>(odeint::integrate_adaptive(stepper, rhs, x, s_a, s_b, h0));
-      (void)checker;
+      long trials = 0;
+      while (dir * (s_b - s) > 1e-14 * std::max(1.0, std::abs(s_b))) {
+        if (++trials > set_.max_steps) {
+          res.status = 1;
+          res.s_fail = s;
+          res.message = "odeint: more than " + std::to_string(set_.max_steps) + " steps in one segment";
+          return false;
+        }
+        if (dir * (s + h - s_b) > 0.0) h = s_b - s;
+        if (stepper.try_step(rhs, x, s, h) == odeint::success) ++res.steps;
+      }
     } catch (const DomainExit& e) {
       res.status = e.status > 0 ? 1 : -1;
       res.s_fail = e.s;

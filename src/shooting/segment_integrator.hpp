@@ -11,10 +11,20 @@
 
 namespace afm::shooting {
 
+/// Linear multistep family of CVODES (Boost.Odeint ignores it: always Runge-Kutta-Fehlberg 7(8)).
+enum class Multistep { Bdf, Adams };
+
 struct IntegratorSettings {
   double rtol = 1e-8;
   std::vector<double> atol;  ///< per state; empty: rtol for every state
-  long max_steps = 200000;
+  long max_steps = 20000;    ///< per segment; more is a failure (recoverable: Newton backs off)
+  /// CVODES: the family for residual passes (states, quadratures) and for the Jacobian pass
+  /// (states with forward sensitivities), and the largest order (0: the family's own, 5 / 12).
+  Multistep state_method = Multistep::Adams;
+  Multistep sensitivity_method = Multistep::Bdf;
+  int max_order = 0;
+  /// Tolerances of the residual passes relative to rtol / atol.
+  double state_tolerance_ratio = 1.0;
 };
 
 struct SegmentResult {
@@ -27,6 +37,9 @@ struct SegmentResult {
 class SegmentIntegrator {
  public:
   virtual ~SegmentIntegrator() = default;
+  /// y_end = y(s_b) from y(s_a) = y0 alone: what a residual evaluation needs.
+  virtual SegmentResult integrate_state(const SegmentProblem& p, double s_a, double s_b,
+                                        const Eigen::VectorXd& y0, Eigen::VectorXd& y_end) = 0;
   /// y_end = y(s_b) from y(s_a) = y0; Phi (n x (n + n_params)) = d y_end / d (y0, params).
   virtual SegmentResult integrate_sensitivities(const SegmentProblem& p, double s_a, double s_b,
                                                 const Eigen::VectorXd& y0, Eigen::VectorXd& y_end,
@@ -42,7 +55,7 @@ class SegmentIntegrator {
 std::unique_ptr<SegmentIntegrator> make_cvodes_integrator(const IntegratorSettings& settings);
 std::unique_ptr<SegmentIntegrator> make_odeint_integrator(const IntegratorSettings& settings);
 
-/// "cvodes": BDF, dense direct solver, analytic sensitivity right-hand side.
+/// "cvodes": Adams-Moulton (or BDF) with a dense direct solver, analytic sensitivity right-hand side.
 /// "odeint": Boost.Odeint Runge-Kutta-Fehlberg 7(8) on the state and variational equations.
 std::unique_ptr<SegmentIntegrator> make_integrator(const std::string& name,
                                                    const IntegratorSettings& settings);
