@@ -173,10 +173,9 @@ bool only_import_error(const std::string& name, const std::string& text,
 // fuzz_import_plain, crash-491d8b27: a "# key: value" comment whose key is one the reader uses
 // itself, "ignored_columns", made the header entry a number; the first column the reader
 // ignores then push_back()ed onto it and nlohmann::json threw type_error.308 ("cannot use
-// push_back() with number"), an exception no caller expects (src/io/import_plain.cpp:91).
-// Disabled until the importer's fix lands (the reader is not this test's file to change):
-// --gtest_also_run_disabled_tests --gtest_filter='*IgnoredColumns' shows it failing.
-TEST(FuzzRegressions, DISABLED_PlainCsvHeaderKeyIgnoredColumns) {
+// push_back() with number"), an exception no caller expects (src/io/import_plain.cpp; fixed
+// in 57a6a12).
+TEST(FuzzRegressions, PlainCsvHeaderKeyIgnoredColumns) {
   std::string text = "# ignored_columns: 0.05\nheight (um),force_nN,extra\n";
   for (int i = 0; i < 12; ++i)
     text += std::to_string(1.0 - 0.01 * i) + "," + std::to_string(i < 4 ? 0.0 : 0.1 * i) + ",x\n";
