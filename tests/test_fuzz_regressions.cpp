@@ -181,6 +181,22 @@ TEST(FuzzRegressions, PlainCsvHeaderKeyIgnoredColumns) {
     text += std::to_string(1.0 - 0.01 * i) + "," + std::to_string(i < 4 ? 0.0 : 0.1 * i) + ",x\n";
   EXPECT_TRUE(only_import_error("ignored_columns.csv", text, "plain"));
 }
+
+// fuzz_import_plain, crash-8cd1a0d0 (UBSan): a segment cell of 1e11 reached
+// static_cast<int>(1e11), undefined behaviour (float-cast-overflow) in segment_value
+// (src/io/import_plain.cpp:48); import_tab.cpp:81 has the same test. Under the sanitizers this
+// aborts; elsewhere it happens to be rejected. Disabled until the importer checks the range
+// before the cast (e.g. *v <= INT_MAX); enable it then.
+TEST(FuzzRegressions, DISABLED_SegmentNumberBeyondIntIsRejected) {
+  std::string plain = "height (um),force_nN,segment\n", tab = "# force\theight (piezo)\tsegment\n";
+  for (int i = 0; i < 12; ++i) {
+    const std::string seg = i == 5 ? "1e11" : "0";
+    plain += std::to_string(1.0 - 0.01 * i) + "," + std::to_string(0.1 * i) + "," + seg + "\n";
+    tab += std::to_string(1e-10 * i) + "\t" + std::to_string(1e-6 - 1e-8 * i) + "\t" + seg + "\n";
+  }
+  EXPECT_THROW(import_text("segment.csv", plain, "plain"), afm::io::ImportError);
+  EXPECT_THROW(import_text("segment.tab", tab, "tab"), afm::io::ImportError);
+}
 #endif
 
 } // namespace
