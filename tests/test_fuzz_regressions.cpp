@@ -184,10 +184,9 @@ TEST(FuzzRegressions, PlainCsvHeaderKeyIgnoredColumns) {
 
 // fuzz_import_plain, crash-8cd1a0d0 (UBSan): a segment cell of 1e11 reached
 // static_cast<int>(1e11), undefined behaviour (float-cast-overflow) in segment_value
-// (src/io/import_plain.cpp:48); import_tab.cpp:81 has the same test. Under the sanitizers this
-// aborts; elsewhere it happens to be rejected. Disabled until the importer checks the range
-// before the cast (e.g. *v <= INT_MAX); enable it then.
-TEST(FuzzRegressions, DISABLED_SegmentNumberBeyondIntIsRejected) {
+// (src/io/import_plain.cpp:48); import_tab.cpp:81 had the same test. Both readers now check the
+// range (segment numbers up to 1e6) before the cast.
+TEST(FuzzRegressions, SegmentNumberBeyondIntIsRejected) {
   std::string plain = "height (um),force_nN,segment\n", tab = "# force\theight (piezo)\tsegment\n";
   for (int i = 0; i < 12; ++i) {
     const std::string seg = i == 5 ? "1e11" : "0";

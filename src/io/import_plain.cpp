@@ -2,6 +2,7 @@
 // names with their units (force_nN, height (um), Deflection [nm], time_s, segment), rows.
 // Comma, semicolon or tab separated, as the column line shows. afmshell's own
 // force_distance.csv reads back this way (an all-empty column is an absent quantity).
+#include <cmath>
 #include <map>
 
 #include "io/import_formats.hpp"
@@ -45,7 +46,7 @@ int segment_value(std::string_view cell) {
   if (s == "false" || s == "approach" || s == "extend") return 0;
   if (s == "true" || s == "retract") return 1;
   if (s == "pause") return 2;
-  if (auto v = try_number(s); v && *v >= 0 && *v == static_cast<int>(*v)) return static_cast<int>(*v);
+  if (auto v = try_number(s); v && *v >= 0 && *v <= 1e6 && *v == std::floor(*v)) return static_cast<int>(*v);
   return -1;
 }
 

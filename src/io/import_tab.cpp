@@ -1,5 +1,6 @@
 // afmformats .tab: "# afmformats VER", "# BEGIN METADATA", "# " + JSON lines, "# END METADATA",
 // then the last "#" line before the data names the tab-separated SI columns.
+#include <cmath>
 #include <map>
 
 #include "io/import_formats.hpp"
@@ -78,7 +79,7 @@ ForceCurve read_tab(const std::filesystem::path& path, const ImportOptions& o) {
         const std::string s = lower(trim(cells[j]));
         if (s == "false" || s == "0") c.segment.push_back(0);
         else if (s == "true" || s == "1") c.segment.push_back(1);
-        else if (auto v = try_number(s); v && *v >= 0 && *v == static_cast<int>(*v)) c.segment.push_back(static_cast<int>(*v));
+        else if (auto v = try_number(s); v && *v >= 0 && *v <= 1e6 && *v == std::floor(*v)) c.segment.push_back(static_cast<int>(*v));
         else fail(t.path, i + 1, j + 1, "segment '" + std::string(cells[j]) + "'; allowed: False, True, 0, 1, 2, ...");
       } else if (target[j]) {
         target[j]->push_back(parse_number(cells[j], t.path, i + 1, j + 1));
