@@ -57,7 +57,7 @@ struct RunSpec {
   ContinuationKind continuation = ContinuationKind::Natural; ///< [run] continuation
   double tolerance = 1e-8;      ///< relative tolerance of the segment integration
   int segments = 0;             ///< 0: chosen from the groups
-  std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (empty: 4 evenly spaced)
+  std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (the reader puts 4 evenly spaced ones when the key is absent; empty: none)
 };
 
 struct Case {
