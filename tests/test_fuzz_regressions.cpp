@@ -196,6 +196,15 @@ TEST(FuzzRegressions, SegmentNumberBeyondIntIsRejected) {
   EXPECT_THROW(import_text("segment.csv", plain, "plain"), afm::io::ImportError);
   EXPECT_THROW(import_text("segment.tab", tab, "tab"), afm::io::ImportError);
 }
+
+// fuzz_import_tab, crash-3b026e4a (15:29 UTC, 23,561 executions of a 1e6 run): a metadata number
+// past the double range ("sensitivity": 4.0e029618) made nlohmann::json throw out_of_range (406),
+// which the .tab reader, catching parse_error only, let escape.
+TEST(FuzzRegressions, TabMetadataNumberOverflowIsAnImportError) {
+  std::string tab = "# BEGIN METADATA\n# {\"sensitivity\": 4.0e029618}\n# END METADATA\n# force\theight (piezo)\n";
+  for (int i = 0; i < 12; ++i) tab += std::to_string(1e-10 * i) + "\t" + std::to_string(1e-6 - 1e-8 * i) + "\n";
+  EXPECT_THROW(import_text("overflow.tab", tab, "tab"), afm::io::ImportError);
+}
 #endif
 
 } // namespace

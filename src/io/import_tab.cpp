@@ -47,7 +47,7 @@ ForceCurve read_tab(const std::filesystem::path& path, const ImportOptions& o) {
   if (!json_text.empty()) {
     try {
       c.header = nlohmann::json::parse(json_text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) { // parse_error, and out_of_range for numbers past double
       fail(t.path, json_line, 0, std::string("metadata is not valid JSON (") + e.what() + ")");
     }
     if (!c.header.is_object()) fail(t.path, json_line, 0, "metadata is not a JSON object");
