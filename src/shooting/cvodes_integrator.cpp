@@ -216,13 +216,8 @@ class CvodesIntegrator final : public SegmentIntegrator {
     SegmentResult res;
     if (CVodeReInit(m.mem(), s_a, m.y()) < 0 || CVodeSensReInit(m.mem(), CV_SIMULTANEOUS, m.yS()) < 0)
       return fail(res, -1, s_a, "CVODES re-initialisation failed");
-    CVodeSetStopTime(m.mem(), s_b);
-    sunrealtype t = s_a;
-    const int flag = CVode(m.mem(), s_b, m.y(), &t, CV_NORMAL);
-    long steps = 0;
-    CVodeGetNumSteps(m.mem(), &steps);
-    res.steps = steps;
-    if (flag < 0) return fail(res, status_of(flag), t, cb_.last_error);
+    if (!run_to_end(m, s_a, s_b, res)) return res;
+    sunrealtype t = s_b;
     CVodeGetSens(m.mem(), &t, m.yS());
     y_end.resize(n);
     Phi.resize(n, ns);
@@ -242,13 +237,7 @@ class CvodesIntegrator final : public SegmentIntegrator {
     for (int i = 0; i < n; ++i) NV_Ith_S(m.y(), i) = y0[i];
     SegmentResult res;
     if (CVodeReInit(m.mem(), s_a, m.y()) < 0) return fail(res, -1, s_a, "CVODES re-initialisation failed");
-    CVodeSetStopTime(m.mem(), s_b);
-    sunrealtype t = s_a;
-    const int flag = CVode(m.mem(), s_b, m.y(), &t, CV_NORMAL);
-    long steps = 0;
-    CVodeGetNumSteps(m.mem(), &steps);
-    res.steps = steps;
-    if (flag < 0) return fail(res, status_of(flag), t, cb_.last_error);
+    if (!run_to_end(m, s_a, s_b, res)) return res;
     y_end.resize(n);
     for (int i = 0; i < n; ++i) y_end[i] = NV_Ith_S(m.y(), i);
     return res;
@@ -295,6 +284,21 @@ class CvodesIntegrator final : public SegmentIntegrator {
     cb_.J.resize(p.n_states(), p.n_states());
     cb_.Jp.resize(p.n_states(), std::max(1, p.n_params()));
     cb_.last_error.clear();
+  }
+  /// One CVode call from s_a (just re-initialised) to exactly s_b; the step count and, on
+  /// failure, status, place and reason go into res.
+  bool run_to_end(CvodesMemory& m, double s_a, double s_b, SegmentResult& res) {
+    CVodeSetStopTime(m.mem(), s_b);
+    sunrealtype t = s_a;
+    const int flag = CVode(m.mem(), s_b, m.y(), &t, CV_NORMAL);
+    long steps = 0;
+    CVodeGetNumSteps(m.mem(), &steps);
+    res.steps = steps;
+    if (flag < 0) {
+      fail(res, status_of(flag), t, cb_.last_error);
+      return false;
+    }
+    return true;
   }
   static SegmentResult fail(SegmentResult& r, int status, double s, const std::string& why) {
     r.status = status;

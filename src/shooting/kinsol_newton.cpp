@@ -60,8 +60,6 @@ int jacobian_cb(N_Vector u, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector)
     if (!b->J.allFinite()) return 1;
     NewtonFactorisation& fz = *b->factors;
     fz.lu.compute(b->J);
-    fz.x = x;
-    fz.fresh = fresh;
     fz.valid = std::isfinite(fz.lu.rcond()) && fz.lu.rcond() > 1e-18;
     return fz.valid ? 0 : 1;
   } catch (const std::exception& e) {

@@ -43,12 +43,10 @@ class NewtonSystem {
   virtual bool has_cached_jacobian() const = 0;
 };
 
-/// The factorised Jacobian of the last set-up, and where it was formed.
+/// The factorised Jacobian of the last set-up.
 struct NewtonFactorisation {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::VectorXd x;
   bool valid = false;
-  bool fresh = false; ///< exact at x (not assembled from cached data)
 };
 
 struct NewtonReport {
