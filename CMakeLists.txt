@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(libzip REQUIRED) # JPK .jpk-force archives (src/io/import_jpk_force.cpp)
 
 file(GLOB_RECURSE AFM_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/sim/*.cpp
   ${CMAKE_SOURCE_DIR}/src/model/*.cpp
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp
   ${CMAKE_SOURCE_DIR}/src/shooting/*.cpp

@@ -15,7 +15,7 @@
 //     the issue-3 benchmark: the named cases (e.g. tabletennis_fig6 mf_fig11_mercade) with
 //     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
 //     Odeint, one curve each; wall and CPU time, where the curve ended and why.
-// Every solver is built by app::make_solver, the same function `afmshell curve` uses (path
+// Every solver is built by sim::make_solver, the same function `afmshell curve` uses (path
 // settings as there too: points, max_force, [run] continuation, the wall homotopy's solvers), and
 // only the path following (trace_curve) is timed: `afmshell curve` also solves the snapshot
 // shapes and writes the files, which this leaves out.
@@ -30,7 +30,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/solver_factory.hpp"
+#include "sim/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
@@ -66,7 +66,7 @@ struct Variant {
 };
 
 /// One full curve of case c (its [run] settings, with `points` if > 0), best of `repeats` by
-/// wall time; the solver comes from app::make_solver as in `afmshell curve`.
+/// wall time; the solver comes from sim::make_solver as in `afmshell curve`.
 Timing time_curve(model::Case c, int points, int repeats, const Variant& v = {}) {
   if (points > 0) c.run.points = points;
   Timing t;
@@ -75,7 +75,7 @@ Timing time_curve(model::Case c, int points, int repeats, const Variant& v = {})
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();
     nlohmann::json settings;
-    auto solver = app::make_solver(m, c, settings);
+    auto solver = sim::make_solver(m, c, settings);
     if (auto* sh = dynamic_cast<shooting::ShootingSolver*>(solver.get())) {
       shooting::NewtonSettings ns = sh->newton_settings();
       ns.reuse_jacobian = v.reuse_jacobian;
@@ -88,7 +88,7 @@ Timing time_curve(model::Case c, int points, int repeats, const Variant& v = {})
     ps.points = c.run.points;
     ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                                : path::Continuation::Natural;
-    ps.solver_for = app::homotopy_solvers(c);  // walls that differ: the wall homotopy, as in afmshell curve
+    ps.solver_for = sim::homotopy_solvers(c);  // walls that differ: the wall homotopy, as in afmshell curve
     path::ForceCurve curve = path::trace_curve(*solver, m, ps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - c0;

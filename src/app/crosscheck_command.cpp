@@ -12,7 +12,7 @@
 #include "app/mesh_check.hpp"
 #include "app/run_overrides.hpp"
 #include "app/watchdog.hpp"
-#include "app/solver_factory.hpp"
+#include "sim/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
 #include "model/model.hpp"
@@ -42,13 +42,13 @@ struct Traced {
 Traced trace(const model::Case& c, const model::Model& m, double solve_timeout) {
   Traced t;
   nlohmann::json settings;
-  t.solver = make_solver(m, c, settings);
+  t.solver = sim::make_solver(m, c, settings);
   t.name = t.solver->name();
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / m.scales.length;
   if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
   ps.points = c.run.points;
-  ps.solver_for = homotopy_solvers(c);
+  ps.solver_for = sim::homotopy_solvers(c);
   Watchdog watchdog(solve_timeout, [solve_timeout] {
     std::fprintf(stderr, "\nafmshell crosscheck: stopped: no equilibrium solve finished within %g s (--solve-timeout)\n",
                  solve_timeout);
@@ -88,7 +88,7 @@ std::string mesh_option(const CrosscheckOptions& o, const model::Case& c) {
 void check_mesh(const model::Model& m, const model::Case& c, const std::string& option) {
   if (c.run.solver != model::SolverKind::Fem) return;
   nlohmann::json ignored;
-  const std::string note = check_fem_mesh(*make_solver(m, c, ignored), m, option);
+  const std::string note = check_fem_mesh(*sim::make_solver(m, c, ignored), m, option);
   if (!note.empty()) std::fprintf(stderr, "afmshell crosscheck: %s\n", note.c_str());
 }
 

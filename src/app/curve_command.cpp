@@ -14,7 +14,7 @@
 #include "app/run_folder.hpp"
 #include "app/run_overrides.hpp"
 #include "app/run_plot.hpp"
-#include "app/solver_factory.hpp"
+#include "sim/solver_factory.hpp"
 #include "app/watchdog.hpp"
 #include "io/asymptotes_writer.hpp"
 #include "io/case_file.hpp"
@@ -90,7 +90,7 @@ int run_curve(CurveOptions o) {
   apply_overrides(c, o.run);
   const model::Model m = model::make_model(c);
   nlohmann::json settings;
-  auto solver = make_solver(m, c, settings);
+  auto solver = sim::make_solver(m, c, settings);
   const std::string mesh_note =
       check_fem_mesh(*solver, m,
                      o.run.elements.empty() ? "FEM elements ([run] segments = " + std::to_string(c.run.segments) + ", 0 = 400)"
@@ -108,7 +108,7 @@ int run_curve(CurveOptions o) {
   ps.points = c.run.points;
   ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                              : path::Continuation::Natural;
-  ps.solver_for = homotopy_solvers(c);
+  ps.solver_for = sim::homotopy_solvers(c);
   auto watchdog = std::make_unique<Watchdog>(o.solve_timeout, [&] {
     std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve finished within %g s (--solve-timeout); "
                          "nothing written to %s\n", o.solve_timeout, folder.dir().c_str());

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "analysis/contact_point.hpp"
+#include "analysis/deformation_data.hpp"
 #include "app/commands.hpp"
 #include "io/case_file.hpp"
 #include "io/force_curve.hpp"
@@ -84,14 +85,9 @@ int run_import(const ImportCli& o) {
   std::optional<analysis::ContactResult> contact;
   if (!o.case_path.empty()) {
     const model::Case cs = io::read_case(o.case_path);
-    analysis::ContactOptions co;
-    if (o.contact_method == "fit") co.method = analysis::ContactMethod::PiecewiseFit;
-    else if (o.contact_method == "zero-force") co.method = analysis::ContactMethod::ZeroForce;
-    else if (o.contact_method == "auto")
-      co.method = cs.cantilever.potential == model::PotentialKind::AttractiveRepulsive && cs.cantilever.w0 > 0
-                      ? analysis::ContactMethod::ZeroForce : analysis::ContactMethod::PiecewiseFit;
-    else throw std::invalid_argument("--contact-method " + o.contact_method + ": allowed: auto, fit, zero-force");
-    if (!o.contact_point.empty()) co.contact_height = io::parse_quantity(o.contact_point, io::Dimension::Length, "--contact-point");
+    std::optional<double> given;
+    if (!o.contact_point.empty()) given = io::parse_quantity(o.contact_point, io::Dimension::Length, "--contact-point");
+    const analysis::ContactOptions co = analysis::contact_options_for(cs, o.contact_method, given);
     io::ForceCurve view = curve;
     if (o.height == "piezo" && view.height_piezo.empty()) throw std::invalid_argument(o.file + ": --height piezo: the file has no piezo height");
     if (o.height == "measured") {

@@ -8,7 +8,7 @@
 #include "path/equilibrium_solver.hpp"
 #include "path/wall_homotopy.hpp"
 
-namespace afm::app {
+namespace afm::sim {
 
 /// The solver for c.run.solver; `settings` receives its numerical settings (for metadata.json),
 /// including "unknowns". `pole_to_pole` makes the shooting solver skip the half-shell form even
@@ -20,4 +20,4 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
 /// settings and the unknowns' layout of the case's own solver.
 path::SolverFactory homotopy_solvers(const model::Case& c);
 
-} // namespace afm::app
+} // namespace afm::sim

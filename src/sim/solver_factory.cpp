@@ -1,10 +1,10 @@
-// The solver a case asks for (moved here from curve_command.cpp, unchanged).
-#include "app/solver_factory.hpp"
+// The solver a case asks for (shared by the commands, the fit and the sweeps).
+#include "sim/solver_factory.hpp"
 
 #include "fem/fem_solver.hpp"
 #include "shooting/multiple_shooting.hpp"
 
-namespace afm::app {
+namespace afm::sim {
 
 std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, const model::Case& c,
                                                      nlohmann::json& settings, bool pole_to_pole) {
@@ -41,4 +41,4 @@ path::SolverFactory homotopy_solvers(const model::Case& c) {
   };
 }
 
-} // namespace afm::app
+} // namespace afm::sim

@@ -1,0 +1,204 @@
+#include "sim/case_keys.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace afm::sim {
+namespace {
+
+using model::Case;
+using model::WallSpec;
+using D = io::Dimension;
+
+enum class Wall { None, Cantilever, Substrate, Both };
+
+struct Target {
+  const CaseKey* key = nullptr;
+  Wall wall = Wall::None;
+  std::string leaf; ///< the name without a wall prefix
+};
+
+std::string strip_section(std::string_view name) {
+  for (std::string_view p : {"shell.", "fluid."})
+    if (name.starts_with(p)) return std::string(name.substr(p.size()));
+  return std::string(name);
+}
+
+Target resolve(std::string_view name) {
+  const std::string n = strip_section(name);
+  Target t;
+  t.leaf = n;
+  if (n.starts_with("cantilever.")) t.wall = Wall::Cantilever, t.leaf = n.substr(11);
+  else if (n.starts_with("substrate.")) t.wall = Wall::Substrate, t.leaf = n.substr(10);
+  for (const CaseKey& k : case_keys()) {
+    if (k.name != t.leaf) continue;
+    t.key = &k;
+    const bool wall_key = t.leaf == "w0" || t.leaf == "delta_a" || t.leaf == "hamaker" || t.leaf == "tip_radius";
+    if (t.wall != Wall::None && !wall_key) break;
+    if (t.wall == Wall::None && wall_key) t.wall = t.leaf == "tip_radius" ? Wall::Cantilever : Wall::Both;
+    return t;
+  }
+  throw std::invalid_argument("unknown key " + std::string(name) + "; allowed: " + key_list());
+}
+
+bool wall_key_applies(const WallSpec& w, const std::string& leaf, std::string* why) {
+  using model::PotentialKind;
+  using model::WallShape;
+  auto no = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (leaf == "w0" || leaf == "delta_a")
+    return w.potential == PotentialKind::AttractiveRepulsive ? true
+                                                             : no("it is a parameter of potential = \"attractive-repulsive\"");
+  if (leaf == "hamaker")
+    return w.potential == PotentialKind::Hamaker ? true : no("it is a parameter of potential = \"hamaker\"");
+  if (leaf == "tip_radius")
+    return w.shape == WallShape::Sphere || w.shape == WallShape::Paraboloid
+               ? true : no("it is the radius of shape = \"sphere\" or \"paraboloid\"");
+  return true;
+}
+
+double* wall_field(WallSpec& w, const std::string& leaf) {
+  if (leaf == "w0") return &w.w0;
+  if (leaf == "delta_a") return &w.delta_a;
+  if (leaf == "hamaker") return &w.hamaker;
+  if (leaf == "tip_radius") return &w.tip_radius;
+  return nullptr;
+}
+
+/// The field a non-wall key names, or nullptr with `why` set when the case's form lacks it.
+double* shell_field(Case& c, const std::string& n, std::string* why) {
+  auto& s = c.shell;
+  auto opt = [&](std::optional<double>& v, const char* form) -> double* {
+    if (v) return &*v;
+    *why = std::string("the case gives the shell in the ") + form + " form";
+    return nullptr;
+  };
+  if (n == "radius") return &s.radius;
+  if (n == "youngs_modulus") return opt(s.youngs_modulus, "lipid (area_dilatation_modulus, bending_modulus)");
+  if (n == "thickness") return opt(s.thickness, "lipid (area_dilatation_modulus, bending_modulus)");
+  if (n == "area_dilatation_modulus") return opt(s.area_dilatation_modulus, "polymer (youngs_modulus, thickness)");
+  if (n == "bending_modulus") return opt(s.bending_modulus, "polymer (youngs_modulus, thickness)");
+  if (n == "poisson_ratio") return &s.poisson_ratio;
+  if (n == "surface_tension") return &s.surface_tension;
+  if (n == "mooney_rivlin_b") {
+    if (s.law == model::LawKind::MooneyRivlin) return &s.mooney_rivlin_b;
+    *why = "it is a parameter of law = \"mooney-rivlin\"";
+    return nullptr;
+  }
+  if (n == "skalak_c") {
+    if (s.law == model::LawKind::Skalak) return &s.skalak_c;
+    *why = "it is a parameter of law = \"skalak\"";
+    return nullptr;
+  }
+  if (n == "ambient_pressure") return &c.fluid.ambient_pressure;
+  if (n == "polytropic_exponent") {
+    if (c.fluid.kind == model::FluidKind::Gas) return &c.fluid.polytropic_exponent;
+    *why = "it is a parameter of [fluid] kind = \"gas\"";
+    return nullptr;
+  }
+  *why = "not a shell or fluid key";
+  return nullptr;
+}
+
+std::vector<double*> fields(Case& c, const Target& t, std::string* why) {
+  std::vector<double*> out;
+  if (t.wall == Wall::None) {
+    if (double* f = shell_field(c, t.leaf, why)) out.push_back(f);
+    return out;
+  }
+  auto add = [&](WallSpec& w, const char* section) {
+    std::string reason;
+    if (!wall_key_applies(w, t.leaf, &reason)) {
+      *why = "[" + std::string(section) + "] " + t.leaf + ": " + reason;
+      return false;
+    }
+    out.push_back(wall_field(w, t.leaf));
+    return true;
+  };
+  if (t.wall == Wall::Cantilever || t.wall == Wall::Both)
+    if (!add(c.cantilever, "cantilever")) return {};
+  if (t.wall == Wall::Substrate || t.wall == Wall::Both)
+    if (!add(c.substrate, "substrate")) return {};
+  return out;
+}
+
+std::string display(const Target& t) {
+  if (t.wall == Wall::Cantilever) return "cantilever." + t.leaf;
+  if (t.wall == Wall::Substrate) return "substrate." + t.leaf;
+  return t.leaf;
+}
+
+} // namespace
+
+const std::vector<CaseKey>& case_keys() {
+  static const std::vector<CaseKey> keys{
+      {"radius", D::Length, Sign::Positive, "shell radius R0"},
+      {"youngs_modulus", D::Pressure, Sign::Positive, "Young's modulus E (polymer form)"},
+      {"thickness", D::Length, Sign::Positive, "shell thickness h (polymer form)"},
+      {"area_dilatation_modulus", D::Tension, Sign::Positive, "area dilatation modulus chi (lipid form)"},
+      {"bending_modulus", D::Energy, Sign::Positive, "bending modulus kb (lipid form)"},
+      {"poisson_ratio", D::Dimensionless, Sign::PoissonRange, "Poisson ratio nu, in (-1, 0.5]"},
+      {"surface_tension", D::Tension, Sign::NonNegative, "surface tension gamma_BW"},
+      {"mooney_rivlin_b", D::Dimensionless, Sign::NonNegative, "Mooney-Rivlin b"},
+      {"skalak_c", D::Dimensionless, Sign::Positive, "Skalak C"},
+      {"ambient_pressure", D::Pressure, Sign::Positive, "ambient pressure P_A"},
+      {"polytropic_exponent", D::Dimensionless, Sign::NonNegative, "polytropic exponent of eqn (8a)"},
+      {"w0", D::Tension, Sign::NonNegative, "depth w0 of eqn (1) (both walls; cantilever.w0, substrate.w0 one)"},
+      {"delta_a", D::Length, Sign::Positive, "range deltaA of eqn (1) (both walls, or cantilever./substrate.)"},
+      {"hamaker", D::Energy, Sign::Negative, "Hamaker constant A of eqn (2), < 0 (both walls, or one)"},
+      {"tip_radius", D::Length, Sign::Positive, "tip radius Rc (cantilever.tip_radius)"},
+  };
+  return keys;
+}
+
+std::string key_list() {
+  std::string s;
+  for (const CaseKey& k : case_keys()) {
+    if (!s.empty()) s += ", ";
+    s += k.name;
+    if (k.name == "w0" || k.name == "delta_a" || k.name == "hamaker") s += " (or cantilever./substrate." + k.name + ")";
+  }
+  return s;
+}
+
+const CaseKey& find_key(std::string_view name) { return *resolve(name).key; }
+
+bool key_applies(const Case& c, std::string_view name) {
+  const Target t = resolve(name);
+  Case copy = c;
+  std::string why;
+  return !fields(copy, t, &why).empty();
+}
+
+double get_key(const Case& c, std::string_view name) {
+  const Target t = resolve(name);
+  Case copy = c;
+  std::string why;
+  const auto f = fields(copy, t, &why);
+  if (f.empty()) throw std::invalid_argument("key " + display(t) + " does not apply to case " + c.name + ": " + why);
+  return *f.front();
+}
+
+void set_key(Case& c, std::string_view name, double value) {
+  const Target t = resolve(name);
+  std::string why;
+  const auto f = fields(c, t, &why);
+  if (f.empty()) throw std::invalid_argument("key " + display(t) + " does not apply to case " + c.name + ": " + why);
+  const auto bad = [&](const char* rule) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", value);
+    throw std::invalid_argument("key " + display(t) + " = " + buf + ": " + rule);
+  };
+  if (!std::isfinite(value)) bad("must be finite");
+  switch (t.key->sign) {
+  case Sign::Positive: if (!(value > 0)) bad("must be > 0"); break;
+  case Sign::NonNegative: if (!(value >= 0)) bad("must be >= 0"); break;
+  case Sign::Negative: if (!(value < 0)) bad("must be < 0 (repulsive, eqn 2)"); break;
+  case Sign::PoissonRange: if (!(value > -1 && value <= 0.5)) bad("must be in (-1, 0.5]"); break;
+  }
+  for (double* p : f) *p = value;
+}
+
+} // namespace afm::sim

@@ -1,0 +1,51 @@
+#pragma once
+// One force-deformation curve of a case, traced as `afmshell curve` traces it and handed back
+// in SI: the building block of the fit, the estimators' tests, the sweeps and the diagnosis.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+
+#include "model/case.hpp"
+#include "model/model.hpp"
+#include "path/continuation.hpp"
+
+namespace afm::sim {
+
+struct SimulateOptions {
+  /// Called after every equilibrium solve with the fraction of max_deformation reached.
+  std::function<void(double fraction)> progress;
+  std::function<void(const std::string&)> log; ///< one line per solve (afmshell curve --verbose)
+};
+
+struct SimulatedCurve {
+  model::Model model;
+  path::ForceCurve curve;             ///< dimensionless, as traced
+  std::vector<double> delta_c_m;      ///< contact branch, Delta_C [m] (eqn 7), from F = 0 on
+  std::vector<double> force_N;        ///< [N], positive repulsive
+  std::vector<double> approach_delta_c_m, approach_force_N; ///< before the zero-force point (Delta_C < 0)
+  bool complete = false;
+  std::string reason;
+  std::optional<double> buckling_delta_c_m, buckling_force_N;
+  std::string solver;
+  nlohmann::json solver_settings;
+  double seconds = 0;
+
+  /// The largest Delta_C [m] up to which delta_c_m rises monotonically from the first point
+  /// (past a snap-back the curve is not a function of Delta_C).
+  double monotone_end_m() const;
+  /// F [N] at Delta_C [m] by monotone cubic (Steffen) interpolation over the monotone part of
+  /// the contact branch and, for Delta_C < 0, the approach. nullopt outside the curve.
+  std::optional<double> force_at(double delta_c_m) const;
+  /// force_at for each value; throws std::runtime_error naming the first value outside.
+  std::vector<double> forces_at(const std::vector<double>& delta_c_m) const;
+};
+
+/// Traces the case's curve with the case's [run] settings (solver, integrator, points,
+/// tolerance, continuation, max_deformation, max_force). Throws std::invalid_argument for an
+/// inconsistent case (make_model); a curve that stops early is returned with complete = false
+/// and its reason.
+SimulatedCurve simulate(const model::Case& c, const SimulateOptions& options = {});
+
+} // namespace afm::sim
