@@ -1,16 +1,17 @@
 #pragma once
-// The afmshell subcommands; each lives in its own file and registers itself on the CLI.
+// The afmshell subcommands; each lives in its own file and registers itself on the CLI with
+//   const bool registered = afm::app::register_command(ORDER, add_X_command);
+// at namespace scope (ORDER sets its place in --help), so a new command touches no shared file.
 #include <CLI/CLI.hpp>
 
 namespace afm::app {
 
-/// `afmshell curve CASE.toml [--out DIR]`: one force-deformation curve.
-void add_curve_command(CLI::App& app);
+using CommandAdder = void (*)(CLI::App&);
 
-/// `afmshell crosscheck CASE.toml [--against CURVE.csv]`: shooting vs FEM, or against another code.
-void add_crosscheck_command(CLI::App& app);
+/// Records a command for add_registered_commands(); returns true (for a static initialiser).
+bool register_command(int order, CommandAdder add);
 
-/// `afmshell import FILE --out DIR [--case CASE]`: a measured force curve into SI files.
-void add_import_command(CLI::App& app);
+/// Adds every registered command to `app`, in ORDER.
+void add_registered_commands(CLI::App& app);
 
 } // namespace afm::app

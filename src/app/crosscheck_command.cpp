@@ -171,6 +171,7 @@ int run_crosscheck(CrosscheckOptions o) {
 
 } // namespace
 
+namespace {
 void add_crosscheck_command(CLI::App& app) {
   auto opts = std::make_shared<CrosscheckOptions>();
   CLI::App* sub = app.add_subcommand(
@@ -202,5 +203,9 @@ void add_crosscheck_command(CLI::App& app) {
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }
+
+} // namespace
+
+const bool registered = register_command(20, add_crosscheck_command);
 
 } // namespace afm::app

@@ -156,6 +156,7 @@ int run_curve(CurveOptions o) {
 
 } // namespace
 
+namespace {
 void add_curve_command(CLI::App& app) {
   auto opts = std::make_shared<CurveOptions>();
   CLI::App* sub = app.add_subcommand(
@@ -188,5 +189,9 @@ void add_curve_command(CLI::App& app) {
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }
+
+} // namespace
+
+const bool registered = register_command(10, add_curve_command);
 
 } // namespace afm::app

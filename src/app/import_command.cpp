@@ -123,6 +123,7 @@ int run_import(const ImportCli& o) {
 
 } // namespace
 
+namespace {
 void add_import_command(CLI::App& app) {
   auto o = std::make_shared<ImportCli>();
   CLI::App* sub = app.add_subcommand(
@@ -143,5 +144,9 @@ void add_import_command(CLI::App& app) {
   sub->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   sub->callback([o]() { run_import(*o); });
 }
+
+} // namespace
+
+const bool registered = register_command(30, add_import_command);
 
 } // namespace afm::app

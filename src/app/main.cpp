@@ -9,9 +9,7 @@ int main(int argc, char** argv) {
       "afmshell: simulates an AFM cantilever compressing a coated microbubble or capsule\n"
       "(axisymmetric elastic thin shell, disjoining-pressure contact, gas or liquid inside)."};
   app.require_subcommand(1);
-  afm::app::add_curve_command(app);
-  afm::app::add_crosscheck_command(app);
-  afm::app::add_import_command(app);
+  afm::app::add_registered_commands(app);
   std::setvbuf(stdout, nullptr, _IOLBF, 0); // every printed line survives a kill
   try {
     app.parse(argc, argv);
