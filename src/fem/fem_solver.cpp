@@ -686,4 +686,32 @@ double FemSolver::control_value(path::ControlKind kind, const Eigen::VectorXd& u
   return 0.0;
 }
 
+namespace {
+class FemLinearisation final : public path::Linearisation {
+ public:
+  /// Rows scaled by D as in the Newton solve, so that the pivoting sees equations of one size.
+  FemLinearisation(const SpMat& J, Eigen::VectorXd D) : D_(std::move(D)) {
+    const SpMat Js = D_.asDiagonal() * J;
+    lu_.analyzePattern(Js);
+    lu_.factorize(Js);
+  }
+  bool ok() const { return lu_.info() == Eigen::Success; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const override { return lu_.solve(r.cwiseProduct(D_)); }
+
+ private:
+  Eigen::VectorXd D_;
+  mutable Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu_;
+};
+} // namespace
+
+std::unique_ptr<path::Linearisation> FemSolver::linearise(const path::Control& c, const Eigen::VectorXd& u) {
+  Eigen::VectorXd F;
+  SpMat J;
+  if (!residual(c, u, F, &J)) return nullptr;
+  J.makeCompressed();
+  auto lin = std::make_unique<FemLinearisation>(J, row_scales());
+  if (!lin->ok()) return nullptr;
+  return lin;
+}
+
 } // namespace afm::fem

@@ -49,6 +49,10 @@ class FemSolver final : public path::EquilibriumSolver {
   path::Profile profile(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
   void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(index_zcs()) += dz; }
+  bool residual_at(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& R) override {
+    return residual(c, u, R, nullptr) && R.allFinite();
+  }
+  std::unique_ptr<path::Linearisation> linearise(const path::Control& c, const Eigen::VectorXd& u) override;
 
   int n_unknowns() const { return n_free_ + 2; }
   int elements() const { return basis_.elements(); }

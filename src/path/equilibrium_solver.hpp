@@ -3,6 +3,7 @@
 // path-following code: equilibrium at a given control value from a guess, returning the
 // solution vector (opaque to the caller, but of fixed layout so that it can be extrapolated)
 // and the observables. Expected failures are values (SolveSummary), never exceptions.
+#include <memory>
 #include <string>
 #include <vector>
 #include <Eigen/Dense>
@@ -50,6 +51,15 @@ struct Profile {
   std::vector<double> Pi_cantilever, Pi_substrate; ///< disjoining pressure, eqn (5)
 };
 
+/// The Jacobian dR/du of a solver's equations at one point, factorised: solve(r) returns the
+/// du with J du = r. Residuals r are in the units of EquilibriumSolver::residual_at (unscaled),
+/// du in the solver's unknowns; the solver's own scaling stays inside.
+class Linearisation {
+ public:
+  virtual ~Linearisation() = default;
+  virtual Eigen::VectorXd solve(const Eigen::VectorXd& r) const = 0;
+};
+
 struct SolveSummary {
   bool ok = false;
   std::string message;
@@ -78,6 +88,18 @@ class EquilibriumSolver {
   /// where the solver has none for u and c.kind (the caller then extrapolates by secant).
   virtual bool tangent(const Control& /*c*/, const Eigen::VectorXd& /*u*/, Eigen::VectorXd& /*du*/) const {
     return false;
+  }
+  /// The equations' residual R(u) under c, unscaled (its value does not depend on how the
+  /// solver scales rows), so that residuals of solvers on different models with the same
+  /// unknowns' layout can be subtracted (parameter derivatives, sim/curve_derivatives.hpp).
+  /// False where the equations cannot be evaluated at u (a domain exit) or the solver has none.
+  virtual bool residual_at(const Control& /*c*/, const Eigen::VectorXd& /*u*/, Eigen::VectorXd& /*R*/) {
+    return false;
+  }
+  /// The exact Jacobian of residual_at at u, freshly computed and factorised; nullptr where the
+  /// solver has none or it cannot be evaluated.
+  virtual std::unique_ptr<Linearisation> linearise(const Control& /*c*/, const Eigen::VectorXd& /*u*/) {
+    return nullptr;
   }
 };
 

@@ -384,6 +384,36 @@ bool ShootingSolver::tangent(const path::Control& c, const Eigen::VectorXd& u, E
   return du.allFinite();
 }
 
+bool ShootingSolver::residual_at(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& R) {
+  if (evaluate(c, u, R, nullptr, true) != 0) return false;
+  R = R.cwiseProduct(rho_);
+  return R.allFinite();
+}
+
+namespace {
+/// J_u = diag(rho) J_x diag(1 / sigma) for the scaled Jacobian J_x of evaluate():
+/// J_u du = r  <=>  J_x (du / sigma) = r / rho.
+class ShootingLinearisation final : public path::Linearisation {
+ public:
+  ShootingLinearisation(const Eigen::MatrixXd& Jx, Eigen::VectorXd sigma, Eigen::VectorXd rho)
+      : lu_(Jx), sigma_(std::move(sigma)), rho_(std::move(rho)) {}
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const override {
+    return lu_.solve(r.cwiseQuotient(rho_)).cwiseProduct(sigma_);
+  }
+
+ private:
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  Eigen::VectorXd sigma_, rho_;
+};
+} // namespace
+
+std::unique_ptr<path::Linearisation> ShootingSolver::linearise(const path::Control& c, const Eigen::VectorXd& u) {
+  Eigen::VectorXd F;
+  Eigen::MatrixXd J;
+  if (evaluate(c, u, F, &J, true) != 0 || !J.allFinite()) return nullptr;
+  return std::make_unique<ShootingLinearisation>(J, sigma_u_, rho_);
+}
+
 ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {
   Pass pass;
   pass.ok = true;

@@ -56,6 +56,8 @@ class ShootingSolver final : public path::EquilibriumSolver {
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
   void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(G_ZCS) += dz; }
   bool tangent(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& du) const override;
+  bool residual_at(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& R) override;
+  std::unique_ptr<path::Linearisation> linearise(const path::Control& c, const Eigen::VectorXd& u) override;
   /// Newton's settings as used (the tolerance tied to the integration's, see the constructor).
   const NewtonSettings& newton_settings() const { return set_.newton; }
   void set_newton_settings(const NewtonSettings& n) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/case_keys.hpp"
+#include "sim/curve_derivatives.hpp"
 #include "sim/solver_factory.hpp"
 
 namespace afm::sim {
@@ -85,7 +87,8 @@ SimulatedCurve simulate(const model::Case& c, const SimulateOptions& o) {
   SimulatedCurve out;
   out.model = model::make_model(c);
   const model::Model& m = out.model;
-  auto solver = make_solver(m, c, out.solver_settings);
+  for (const auto& k : o.derivatives) (void)get_key(c, k); // an unknown or inapplicable key before any solve
+  auto solver = make_solver(m, c, out.solver_settings, derivatives_need_pole_to_pole(c, o.derivatives));
   out.solver = solver->name();
   const double L = m.scales.length, Fs = m.scales.force();
   path::PathSettings ps;
@@ -109,6 +112,13 @@ SimulatedCurve simulate(const model::Case& c, const SimulateOptions& o) {
   for (const auto& p : out.curve.approach) {
     out.approach_delta_c_m.push_back(p.delta_c * L);
     out.approach_force_N.push_back(p.obs.force * Fs);
+  }
+  if (!o.derivatives.empty() && !out.curve.points.empty()) {
+    try {
+      out.dforce = curve_derivatives(c, *solver, out.curve, o.derivatives).dforce;
+    } catch (const std::runtime_error& e) {
+      out.derivative_error = e.what();
+    }
   }
   if (out.curve.buckling.found) {
     out.buckling_delta_c_m = out.curve.buckling.delta_c * L;

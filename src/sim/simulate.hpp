@@ -17,6 +17,9 @@ struct SimulateOptions {
   /// Called after every equilibrium solve with the fraction of max_deformation reached.
   std::function<void(double fraction)> progress;
   std::function<void(const std::string&)> log; ///< one line per solve (afmshell curve --verbose)
+  /// Case keys whose derivatives dF/dkey at fixed Delta_C are wanted along the contact branch
+  /// (sim/curve_derivatives.hpp); a one-wall key on a symmetric case traces pole to pole.
+  std::vector<std::string> derivatives;
 };
 
 struct SimulatedCurve {
@@ -28,6 +31,11 @@ struct SimulatedCurve {
   bool complete = false;
   std::string reason;
   std::optional<double> buckling_delta_c_m, buckling_force_N;
+  /// dF/dkey [N per SI unit of the key] at each contact-branch point, one row per
+  /// SimulateOptions::derivatives key in its order; empty without derivatives or when the
+  /// curve has no point. derivative_error says why they are missing when the curve has points.
+  std::vector<std::vector<double>> dforce;
+  std::string derivative_error;
   std::string solver;
   nlohmann::json solver_settings;
   double seconds = 0;

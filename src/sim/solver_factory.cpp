@@ -34,6 +34,27 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
   return solver;
 }
 
+std::unique_ptr<path::EquilibriumSolver> make_solver_like(const model::Model& m, const model::Case& c,
+                                                          const path::EquilibriumSolver& layout) {
+  if (const auto* fem = dynamic_cast<const fem::FemSolver*>(&layout)) {
+    fem::FemSettings s;
+    s.breaks = fem->breaks();
+    return std::make_unique<fem::FemSolver>(m, s);
+  }
+  const auto* shoot = dynamic_cast<const shooting::ShootingSolver*>(&layout);
+  if (!shoot) throw std::invalid_argument("make_solver_like: unknown solver " + layout.name());
+  if (!shoot->pole_to_pole() && !m.symmetric())
+    throw std::invalid_argument("the walls differ in the perturbed model, but the curve was solved on the symmetric "
+                                "half shell: trace it pole to pole");
+  shooting::ShootingSettings s;
+  s.rtol = c.run.tolerance;
+  s.integrator = c.run.integrator;
+  s.nodes = shoot->nodes();
+  s.force_pole_to_pole = shoot->pole_to_pole();
+  s.newton = shoot->newton_settings();
+  return std::make_unique<shooting::ShootingSolver>(m, s);
+}
+
 path::SolverFactory homotopy_solvers(const model::Case& c) {
   return [c](const model::Model& m) {
     nlohmann::json ignored;

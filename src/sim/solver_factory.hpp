@@ -16,6 +16,13 @@ namespace afm::sim {
 std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, const model::Case& c,
                                                      nlohmann::json& settings, bool pole_to_pole = false);
 
+/// A solver of the same kind and settings as `layout`, on model `m` (a perturbed parameter),
+/// with exactly `layout`'s unknowns: the shooting nodes and arrangement, the FEM breakpoints.
+/// Throws std::invalid_argument when `m` cannot be solved with that layout (a symmetric
+/// half-shell layout for a model whose walls differ).
+std::unique_ptr<path::EquilibriumSolver> make_solver_like(const model::Model& m, const model::Case& c,
+                                                          const path::EquilibriumSolver& layout);
+
 /// Solvers for the wall homotopy's blended models (path/wall_homotopy.hpp), with the case's
 /// settings and the unknowns' layout of the case's own solver.
 path::SolverFactory homotopy_solvers(const model::Case& c);
