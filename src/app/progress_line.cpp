@@ -23,4 +23,11 @@ void ProgressLine::update(double fraction, double force_N) {
   drawn_ = true;
 }
 
+void ProgressLine::show(const char* text) {
+  if (!enabled_) return;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "\r  %s  %6.0f s elapsed   ", text, elapsed);
+  drawn_ = true;
+}
+
 } // namespace afm::app

@@ -13,6 +13,8 @@ class ProgressLine {
   ~ProgressLine();
   /// One more point at `fraction` of max_deformation with force `force_N`.
   void update(double fraction, double force_N);
+  /// Redraws the line with `text` and the time elapsed (a run that counts other things, e.g. fit's curves).
+  void show(const char* text);
 
  private:
   bool enabled_;
