@@ -21,6 +21,8 @@
 #include "io/results_writer.hpp"
 #include "model/model.hpp"
 #include "path/continuation.hpp"
+#include "sim/case_keys.hpp"
+#include "sim/curve_derivatives.hpp"
 
 #ifndef AFM_PLOT_SCRIPT
 #define AFM_PLOT_SCRIPT ""
@@ -37,7 +39,28 @@ struct CurveOptions {
   bool plot = true;
   bool quiet = false;
   bool verbose = false;
+  std::string derivatives; ///< KEY[,KEY...]: dF_d<KEY> columns
 };
+
+std::vector<std::string> derivative_keys(const std::string& list, const model::Case& c) {
+  std::vector<std::string> keys;
+  std::size_t a = 0;
+  while (a <= list.size() && !list.empty()) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    const std::string k = list.substr(a, b - a);
+    if (k.empty()) throw std::invalid_argument("--derivatives " + list + ": an empty key; allowed: KEY[,KEY...] of " + sim::key_list());
+    try {
+      (void)sim::get_key(c, k);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--derivatives: " + std::string(e.what()));
+    }
+    for (const auto& seen : keys)
+      if (seen == k) throw std::invalid_argument("--derivatives " + list + ": " + k + " is given twice");
+    keys.push_back(k);
+    a = b + 1;
+  }
+  return keys;
+}
 
 const std::vector<std::string> kOwned{"curve.csv", "asymptotes.csv", "metadata.json", "shapes", "curve.png",
                                       "shapes.png"};
@@ -89,8 +112,9 @@ int run_curve(CurveOptions o) {
   model::Case c = io::read_case(o.case_path);
   apply_overrides(c, o.run);
   const model::Model m = model::make_model(c);
+  const std::vector<std::string> dkeys = derivative_keys(o.derivatives, c);
   nlohmann::json settings;
-  auto solver = sim::make_solver(m, c, settings);
+  auto solver = sim::make_solver(m, c, settings, sim::derivatives_need_pole_to_pole(c, dkeys));
   const std::string mesh_note =
       check_fem_mesh(*solver, m,
                      o.run.elements.empty() ? "FEM elements ([run] segments = " + std::to_string(c.run.segments) + ", 0 = 400)"
@@ -131,19 +155,37 @@ int run_curve(CurveOptions o) {
   const path::ForceCurve curve = path::trace_curve(*solver, m, ps);
 
   watchdog->beat();
+  std::vector<io::ExtraColumn> extra;
+  std::string derivative_error;
+  if (!dkeys.empty() && !curve.points.empty()) {
+    try {
+      const sim::CurveDerivatives d = sim::curve_derivatives(c, *solver, curve, dkeys);
+      for (std::size_t k = 0; k < dkeys.size(); ++k) extra.push_back({"dF_d" + dkeys[k], d.dforce[k]});
+    } catch (const std::runtime_error& e) {
+      derivative_error = e.what();
+      std::fprintf(stderr, "afmshell curve: %s; curve.csv is written without the dF_d columns\n", e.what());
+    }
+  }
+  watchdog->beat();
   std::vector<double> snaps_hat;
   for (double d : c.run.snapshots) snaps_hat.push_back(d / L);
   const auto profiles = path::snapshot_profiles(*solver, curve, snaps_hat);
   watchdog.reset(); // the solves are done: from here on nothing may remove the staged run
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  io::write_curve_csv(folder.path("curve.csv"), m, curve);
+  io::write_curve_csv(folder.path("curve.csv"), m, curve, extra);
   io::write_asymptotes_csv(folder.path("asymptotes.csv"), m, curve);
   for (const auto& [d, prof] : profiles)
     io::write_profile_csv(folder.path("shapes/shape_" + nm_label(d * L) + ".csv"), m, prof);
   io::RunInfo info{solver->name(), settings, secs};
   nlohmann::json meta = io::metadata(c, m, curve, info);
   meta["asymptotes"] = io::asymptotes_metadata(m);
+  if (!dkeys.empty()) {
+    meta["derivatives"] = {{"keys", dkeys},
+                           {"columns", "dF_d<KEY>: dF/dKEY at fixed Delta_C [N per SI unit of the key], implicit-function "
+                                       "theorem on the converged equations (docs/derivatives.md)"},
+                           {"error", derivative_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(derivative_error)}};
+  }
   io::write_text_atomically(folder.path("metadata.json"), meta.dump(2) + "\n");
 
   if (!o.quiet) print_summary(folder.dir(), m, curve, secs, profiles.size());
@@ -151,7 +193,7 @@ int run_curve(CurveOptions o) {
     std::fprintf(stderr, "afmshell curve: stopped: %s\n", io::finite_text(curve.reason).c_str());
   if (o.plot && !curve.points.empty()) plot(folder, o.quiet);
   folder.commit();
-  return curve.complete ? 0 : 3;
+  return curve.complete && derivative_error.empty() ? 0 : 3;
 }
 
 } // namespace
@@ -181,6 +223,11 @@ void add_curve_command(CLI::App& app) {
                   "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
                   "default 300)")
       ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--derivatives", opts->derivatives,
+                  "KEY[,KEY...]: add columns dF_d<KEY> to curve.csv, the derivative of the force at fixed Delta_C "
+                  "with respect to a case key (N per SI unit): radius, youngs_modulus, thickness, "
+                  "area_dilatation_modulus, bending_modulus, poisson_ratio, surface_tension, ambient_pressure, "
+                  "polytropic_exponent, w0 | cantilever.w0 | substrate.w0, delta_a, hamaker, tip_radius, ...");
   sub->add_flag("!--no-plot", opts->plot, "do not call validation/plot_curve.py");
   sub->add_flag("--quiet,-q", opts->quiet, "print nothing but errors and the reason a curve stopped");
   sub->add_flag("--verbose,-v", opts->verbose, "log every equilibrium solve of the path following to stderr");

@@ -112,14 +112,23 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c) {
+void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c,
+                     const std::vector<ExtraColumn>& extra) {
   std::ostringstream os;
   const auto& cols = curve_columns();
   for (size_t i = 0; i < cols.size(); ++i) os << (i ? "," : "") << cols[i];
+  for (const auto& e : extra) {
+    if (e.values.size() != c.points.size())
+      throw std::logic_error("write_curve_csv: column " + e.name + " has " + std::to_string(e.values.size()) +
+                             " values for " + std::to_string(c.points.size()) + " points");
+    os << "," << e.name;
+  }
   os << "\n";
   std::string previous;
-  for (const auto& p : c.points) {
-    const auto row = curve_row(m, p);
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    const auto& p = c.points[i];
+    auto row = curve_row(m, p);
+    for (const auto& e : extra) row.push_back(e.values[i]);
     check_finite(row, path);
     std::string line = format_row(row);
     if (line == previous) continue; // the same equilibrium recorded twice (the end of the curve)

@@ -19,11 +19,22 @@ struct RunInfo {
 
 /// Column names of curve.csv (the public contract of the output).
 const std::vector<std::string>& curve_columns();
+/// The columns curve.csv adds after curve_columns() when a measurement effect is on
+/// (model/measurement_effects.hpp): delta_measured_m, force_measured_N.
+const std::vector<std::string>& measured_columns();
 
 /// Converts one curve point to the SI row of curve.csv.
 std::vector<double> curve_row(const model::Model& m, const path::CurvePoint& p);
 
-void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c);
+/// A column appended to curve.csv: one value per contact-branch point (ForceCurve::points).
+struct ExtraColumn {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// curve.csv: curve_columns() and then `extra` in order (e.g. dF_d<KEY> of --derivatives).
+void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c,
+                     const std::vector<ExtraColumn>& extra = {});
 void write_profile_csv(const std::string& path, const model::Model& m, const path::Profile& p);
 nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path::ForceCurve& c,
                         const RunInfo& info);
