@@ -86,6 +86,7 @@ struct FitOptions {
   std::string start = "estimate"; ///< "estimate" (analysis::estimate, falling back to the case) | "case"
   std::string route = "auto";     ///< the estimator's route for the start
   double fd_step = 1e-4;          ///< finite-difference step in ln p (docs/fitting.md)
+  int curve_points = 0;           ///< points of each simulated curve (0: the case's [run] points)
   int profile_points = 4;         ///< along the weakest direction, at +-1, +-2 ... sigma (0: none)
   double spring_constant_uncertainty = 0.15; ///< relative, for the calibration's effect
   CurveSource source;
