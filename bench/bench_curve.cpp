@@ -11,6 +11,10 @@
 //     (ratio CVODES / Odeint), with the Newton work (Jacobian passes, assembled Jacobians,
 //     residual passes); `variants` adds the runs without Jacobian reuse and with the secant
 //     predictor; a case stem runs that case alone;
+//   build/bench/bench_curve derivatives [repeats]
+//     the issue-9 item-7 benchmark: a curve with and without the parameter derivatives of two
+//     keys (sim::simulate with SimulateOptions::derivatives), Definity (chi, kb) and PAH/PSS
+//     (E, h) at 200 points, each integrator; the ratio of the two;
 //   build/bench/bench_curve cases STEM [STEM ...]
 //     the issue-3 benchmark: the named cases (e.g. tabletennis_fig6 mf_fig11_mercade) with
 //     their own [run] settings (points, segments, tolerance, max_force), each with CVODES and
@@ -30,6 +34,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/simulate.hpp"
 #include "sim/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "model/model.hpp"
@@ -233,7 +238,37 @@ int bench_solver(int repeats, bool variants, const std::string& only) {
 }
 } // namespace
 
+/// sim::simulate with and without derivatives; best wall time of `repeats`.
+int bench_derivatives(int repeats) {
+  std::printf("| case | integrator | points | keys | curve [s] | curve + derivatives [s] | ratio |\n|---|---|---|---|---|---|---|\n");
+  const std::pair<const char*, std::vector<std::string>> runs[] = {
+      {"definity_fig7", {"area_dilatation_modulus", "bending_modulus"}}, {"pahpss_fig4", {"youngs_modulus", "thickness"}}};
+  for (const auto& [stem, keys] : runs)
+    for (const char* integ : {"cvodes", "odeint"}) {
+      model::Case c = load(stem);
+      c.run.integrator = integ;
+      c.run.points = 200;
+      double plain = 1e300, with = 1e300;
+      std::size_t n = 0;
+      for (int r = 0; r < repeats; ++r) {
+        plain = std::min(plain, sim::simulate(c).seconds);
+        sim::SimulateOptions o;
+        o.derivatives = keys;
+        const auto t0 = std::chrono::steady_clock::now();
+        const sim::SimulatedCurve s = sim::simulate(c, o);
+        with = std::min(with, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        n = s.delta_c_m.size();
+        if (!s.derivative_error.empty()) std::printf("(derivatives failed: %s)\n", s.derivative_error.c_str());
+      }
+      std::printf("| %s | %s | %zu | %s, %s | %.2f | %.2f | %.2f |\n", stem, integ, n, keys[0].c_str(), keys[1].c_str(),
+                  plain, with, with / plain);
+      std::fflush(stdout);
+    }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "derivatives") return bench_derivatives(argc > 2 ? std::atoi(argv[2]) : 1);
   if (argc > 1 && std::string(argv[1]) == "solver")
     return bench_solver(argc > 2 ? std::atoi(argv[2]) : 1, argc > 3 && std::string(argv[3]) == "variants",
                         argc > 4 ? argv[4] : "");

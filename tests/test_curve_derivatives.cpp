@@ -34,14 +34,18 @@ Traced trace(const model::Case& c, bool pole_to_pole) {
   return t;
 }
 
-/// dF/dkey [SI] at the base curve's Delta_C values by a central difference of two curves.
+/// dF/dkey [SI] at the base curve's Delta_C values from curves solved exactly there: a central
+/// difference, or one-sided of second order where p - h is not allowed (nu = 0.5: p, p - h, p - 2h).
 std::vector<double> curve_difference(const model::Case& c, const std::string& key, const std::vector<double>& delta_c_si,
                                      double rel, bool pole_to_pole) {
-  const double p = sim::get_key(c, key), h = rel * std::abs(p);
-  std::vector<double> F[2];
-  for (int side = 0; side < 2; ++side) {
+  const double p = sim::get_key(c, key);
+  const bool central = !(key == "poisson_ratio" && p + rel * std::abs(p) > 0.5);
+  const double h = central ? rel * std::abs(p) : -rel * std::abs(p);
+  const std::vector<double> values = central ? std::vector<double>{p + h, p - h} : std::vector<double>{p, p + h, p + 2 * h};
+  std::vector<std::vector<double>> F(values.size());
+  for (std::size_t side = 0; side < values.size(); ++side) {
     model::Case q = c;
-    sim::set_key(q, key, side == 0 ? p + h : p - h);
+    sim::set_key(q, key, values[side]);
     Traced t = trace(q, pole_to_pole);
     EXPECT_TRUE(t.curve.complete) << t.curve.reason;
     for (double d : delta_c_si) {
@@ -51,7 +55,8 @@ std::vector<double> curve_difference(const model::Case& c, const std::string& ke
     }
   }
   std::vector<double> d;
-  for (std::size_t i = 0; i < delta_c_si.size(); ++i) d.push_back((F[0][i] - F[1][i]) / (2 * h));
+  for (std::size_t i = 0; i < delta_c_si.size(); ++i)
+    d.push_back(central ? (F[0][i] - F[1][i]) / (2 * h) : (-3 * F[0][i] + 4 * F[1][i] - F[2][i]) / (2 * h));
   return d;
 }
 
@@ -92,6 +97,29 @@ TEST(CurveDerivatives, LipidShellShooting) {
   c.run.points = 20;
   c.run.max_deformation = 120e-9;
   check_keys(c, {"area_dilatation_modulus", "bending_modulus", "w0", "radius"});
+}
+
+TEST(CurveDerivatives, LipidShellFem) {
+  model::Case c = testcases::soft_shell();
+  c.run.solver = model::SolverKind::Fem;
+  c.run.points = 20;
+  c.run.max_deformation = 120e-9;
+  check_keys(c, {"area_dilatation_modulus", "bending_modulus", "cantilever.w0"});
+}
+
+TEST(CurveDerivatives, PolymerThroughBucklingShooting) {
+  model::Case c = testcases::repo_case("teaching_pogorelov");
+  c.run.points = 40;
+  c.run.integrator = "odeint";
+  check_keys(c, {"youngs_modulus", "thickness", "poisson_ratio", "delta_a"});
+}
+
+TEST(CurveDerivatives, CapsuleUnderASphereShooting) {
+  model::Case c = testcases::repo_case("pla_fig10_R2");
+  c.run.points = 20;
+  c.run.integrator = "odeint";
+  c.run.max_deformation = 0.4e-6;
+  check_keys(c, {"youngs_modulus", "tip_radius", "substrate.w0"});
 }
 
 } // namespace

@@ -16,14 +16,28 @@ namespace {
 struct Perturbed {
   std::unique_ptr<model::Model> model;
   std::unique_ptr<path::EquilibriumSolver> solver;
+  /// z_cs^ moves by this (the tip's apex offset changes with tip_radius or radius), so that the
+  /// perturbed model sees the same apex position: a sphere's z_cs is its centre.
+  double shift = 0;
+  Eigen::VectorXd at(const Eigen::VectorXd& u) const {
+    Eigen::VectorXd v = u;
+    solver->shift_cantilever(v, shift);
+    return v;
+  }
+  path::Control control(path::Control c) const {
+    if (c.kind == path::ControlKind::CantileverPosition) c.value += shift;
+    return c;
+  }
 };
 
-Perturbed perturbed(const model::Case& c, const std::string& key, double value, const path::EquilibriumSolver& layout) {
+Perturbed perturbed(const model::Case& c, const model::Model& base, const std::string& key, double value,
+                    const path::EquilibriumSolver& layout) {
   model::Case q = c;
   set_key(q, key, value);
   Perturbed p;
   p.model = std::make_unique<model::Model>(model::make_model(q));
   p.solver = make_solver_like(*p.model, q, layout);
+  p.shift = p.model->cantilever.apex_offset() - base.cantilever.apex_offset();
   return p;
 }
 
@@ -40,13 +54,19 @@ double natural_scale(io::Dimension d, const model::Model& m) {
   return 1.0;
 }
 
+/// F and the height of the cantilever's apex (its lowest point), SI: Delta_C is a difference of
+/// apex heights (z_cs differs from it by a tip's offset, which a key may change).
 struct Measured {
-  double force, zcs; // SI
+  double force, zcs;
 };
 
-Measured measure(path::EquilibriumSolver& s, const model::Model& m, const Eigen::VectorXd& u) {
-  const path::Observables o = s.observe(u);
-  return {o.force * m.scales.force(), o.z_cs * m.scales.length};
+Measured measure(path::EquilibriumSolver& s, const model::Model& m, const Eigen::VectorXd& u, const std::string& what) {
+  try {
+    const path::Observables o = s.observe(u);
+    return {o.force * m.scales.force(), (o.z_cs - m.cantilever.apex_offset()) * m.scales.length};
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("observing " + what + ": " + e.what());
+  }
 }
 
 [[noreturn]] void fail_at(std::size_t i, double delta_c_m, const std::string& what) {
@@ -77,11 +97,21 @@ CurveDerivatives curve_derivatives(const model::Case& c, path::EquilibriumSolver
     const CaseKey& key = find_key(keys[k]);
     const double p = get_key(c, keys[k]);
     double h = set.relative_step * (p != 0 ? std::abs(p) : natural_scale(key.dimension, m));
-    if (key.sign == Sign::PoissonRange && p + h > 0.5) h = -h; // one-sided downward at nu = 0.5
-    central[k] = !(key.sign == Sign::NonNegative && p - std::abs(h) < 0) && !(key.sign == Sign::PoissonRange);
+    const auto allowed = [&](double v) {
+      switch (key.sign) {
+      case Sign::Positive: return v > 0;
+      case Sign::NonNegative: return v >= 0;
+      case Sign::Negative: return v < 0;
+      case Sign::PoissonRange: return v > -1 && v <= 0.5;
+      }
+      return true;
+    };
+    central[k] = allowed(p - h) && allowed(p + h);
+    if (!central[k] && !allowed(p + 2 * h)) h = -h; // one-sided, on the side that is allowed (nu = 0.5)
     step[k] = h;
-    plus[k] = perturbed(c, keys[k], p + h, solver);
-    if (central[k]) minus[k] = perturbed(c, keys[k], p - h, solver);
+    // central: p + h and p - h; one-sided (second order): p + h and p + 2h
+    plus[k] = perturbed(c, m, keys[k], p + h, solver);
+    minus[k] = perturbed(c, m, keys[k], central[k] ? p - h : p + 2 * h, solver);
     out.keys.push_back(keys[k]);
   }
   out.dforce.assign(K, std::vector<double>(N, 0.0));
@@ -94,6 +124,7 @@ CurveDerivatives curve_derivatives(const model::Case& c, path::EquilibriumSolver
   for (std::size_t i = 0; i < N; ++i) {
     const path::CurvePoint& pt = curve.points[i];
     const double delta_si = pt.delta_c * m.scales.length;
+    try {
     const path::Control ctl{pt.control, solver.control_value(pt.control, pt.u), {}, {}};
     const auto lin = solver.linearise(ctl, pt.u);
     if (!lin) fail_at(i, delta_si, "the Jacobian of the " + solver.name() + " equations cannot be evaluated");
@@ -106,24 +137,34 @@ CurveDerivatives curve_derivatives(const model::Case& c, path::EquilibriumSolver
     // R is linear in the control value: dR/dc = (R(c + hc) - R(c)) / hc exactly.
     const Eigen::VectorXd du_c = lin->solve(-(Rc - R0) / hc);
     const double t = 1e-5 / std::max(1e-300, du_c.cwiseAbs().maxCoeff()) * std::max(1.0, pt.u.cwiseAbs().maxCoeff());
-    const Measured cp = measure(solver, m, pt.u + t * du_c), cm = measure(solver, m, pt.u - t * du_c);
+    const Measured cp = measure(solver, m, pt.u + t * du_c, "the state moved along the control"),
+                   cm = measure(solver, m, pt.u - t * du_c, "the state moved along the control");
     const double F_c = (cp.force - cm.force) / (2 * t), z_c = (cp.zcs - cm.zcs) / (2 * t);
     if (!(std::abs(z_c) > 0)) fail_at(i, delta_si, "the cantilever does not move with the control (dz_cs/dc = 0)");
     dF_dz[i] = F_c / z_c;
-    const Measured base = measure(solver, m, pt.u);
+    const Measured base = measure(solver, m, pt.u, "the solution");
     for (std::size_t k = 0; k < K; ++k) {
-      Eigen::VectorXd Rp, Rm = R0;
-      if (!plus[k].solver->residual_at(ctl, pt.u, Rp) || (central[k] && !minus[k].solver->residual_at(ctl, pt.u, Rm)))
+      // Rp at p + h; Rq at p - h (central) or p + 2h (one-sided, second order:
+      // f' = (-3 f(p) + 4 f(p + h) - f(p + 2h)) / 2h).
+      Eigen::VectorXd Rp, Rq;
+      const Perturbed &P = plus[k], &Q = minus[k];
+      if (!P.solver->residual_at(P.control(ctl), P.at(pt.u), Rp) || !Q.solver->residual_at(Q.control(ctl), Q.at(pt.u), Rq))
         fail_at(i, delta_si, "the residual of the model with " + keys[k] + " perturbed cannot be evaluated");
       const double h = step[k];
-      const Eigen::VectorXd dR = central[k] ? Eigen::VectorXd((Rp - Rm) / (2 * h)) : Eigen::VectorXd((Rp - R0) / h);
+      const Eigen::VectorXd dR = central[k] ? Eigen::VectorXd((Rp - Rq) / (2 * h))
+                                            : Eigen::VectorXd((-3 * R0 + 4 * Rp - Rq) / (2 * h));
       const Eigen::VectorXd du_p = lin->solve(-dR);
-      const Measured mp = measure(*plus[k].solver, *plus[k].model, pt.u + h * du_p);
-      const Measured mm = central[k] ? measure(*minus[k].solver, *minus[k].model, pt.u - h * du_p) : base;
-      const double div = central[k] ? 2 * h : h;
-      const double F_p = (mp.force - mm.force) / div, z_p = (mp.zcs - mm.zcs) / div;
+      const Measured mp = measure(*P.solver, *P.model, P.at(pt.u + h * du_p), "the state perturbed in " + keys[k]);
+      const Measured mq = measure(*Q.solver, *Q.model, Q.at(pt.u + (central[k] ? -h : 2 * h) * du_p),
+                                  "the state perturbed in " + keys[k]);
+      const double F_p = central[k] ? (mp.force - mq.force) / (2 * h) : (-3 * base.force + 4 * mp.force - mq.force) / (2 * h);
+      const double z_p = central[k] ? (mp.zcs - mq.zcs) / (2 * h) : (-3 * base.zcs + 4 * mp.zcs - mq.zcs) / (2 * h);
       dF_dp_z[k][i] = F_p - F_c * z_p / z_c;
       if (!std::isfinite(dF_dp_z[k][i])) fail_at(i, delta_si, "the derivative with respect to " + keys[k] + " is not finite");
+    }
+    } catch (const std::runtime_error& e) {
+      if (std::string(e.what()).starts_with("parameter derivatives:")) throw;
+      fail_at(i, delta_si, e.what());
     }
   }
   // Delta_C counts from the zero-force point (the first point of the contact branch).

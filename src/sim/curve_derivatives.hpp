@@ -24,10 +24,13 @@
 namespace afm::sim {
 
 struct DerivativeSettings {
-  /// Relative step of the central difference in p (one-sided from 0 where p - h is not
-  /// allowed, with the key's natural scale times this). The residual's integration error
-  /// (~1e-3 rtol) over 2h and the O(h^2) truncation are both below 1e-6 of dR/dp at 1e-3.
-  double relative_step = 1e-3;
+  /// Relative step h/|p| of the differences in p (central; one-sided of second order where
+  /// p - h is not allowed, e.g. nu = 0.5; from p = 0 the key's natural scale times this).
+  /// Measured against differences of exactly solved curves (tests/test_curve_derivatives.cpp):
+  /// the O(h^2) truncation dominates above ~1e-3 (delta_a past buckling: 1.9e-2 at h = 1e-2,
+  /// 2.3e-4 at 1e-3), the integration noise over h below ~1e-4 (w0 on a lipid shell: 1.6e-4 at
+  /// 1e-4); at 3e-4 every key of the tests is within 5e-5.
+  double relative_step = 3e-4;
 };
 
 struct CurveDerivatives {
