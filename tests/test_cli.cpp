@@ -92,3 +92,32 @@ TEST(Cli, FailingCurveEndsWithAReasonAndNoNaN) {
   EXPECT_FALSE(meta["reason"].get<std::string>().empty());
   EXPECT_EQ(slurp(dir + "/curve.csv").find("nan"), std::string::npos);
 }
+
+TEST(Cli, DerivativeKeysAreCheckedBeforeAnySolve) {
+  const std::string c = write_case("deriv", kGood);
+  const std::string out_dir = tmpdir() + "/deriv_out";
+  std::string out;
+  EXPECT_EQ(run("curve " + c + " --no-plot --derivatives young --out " + out_dir, out), 2);
+  EXPECT_NE(out.find("unknown key young; allowed: radius, youngs_modulus"), std::string::npos) << out;
+  EXPECT_EQ(run("curve " + c + " --no-plot --derivatives youngs_modulus --out " + out_dir, out), 2);
+  EXPECT_NE(out.find("lipid"), std::string::npos) << out;
+  EXPECT_EQ(run("curve " + c + " --no-plot --derivatives bending_modulus, --out " + out_dir, out), 2);
+  EXPECT_NE(out.find("empty key"), std::string::npos) << out;
+  EXPECT_EQ(run("curve " + c + " --no-plot --derivatives w0,w0 --out " + out_dir, out), 2);
+  EXPECT_NE(out.find("given twice"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(out_dir + "/curve.csv"));
+}
+
+TEST(Cli, DerivativeColumnsFollowTheCurveColumns) {
+  const std::string c = write_case("deriv_ok", kGood);
+  const std::string out_dir = tmpdir() + "/deriv_ok_out";
+  std::string out;
+  ASSERT_EQ(run("curve " + c + " --no-plot -q --derivatives bending_modulus,w0 --out " + out_dir, out), 0) << out;
+  const std::string csv = slurp(out_dir + "/curve.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_NE(header.find(",ring_contact,dF_dbending_modulus,dF_dw0"), std::string::npos) << header;
+  // A stiffer bending modulus pushes back harder: dF/dkb > 0 at the last point.
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  const double dkb = std::stod(last.substr(0, last.rfind(',')).substr(last.substr(0, last.rfind(',')).rfind(',') + 1));
+  EXPECT_GT(dkb, 0.0) << last;
+}

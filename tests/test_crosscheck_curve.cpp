@@ -122,3 +122,20 @@ void mf_whole_curve(const char* stem) {
 
 TEST(CrosscheckCurve, ShootingAndFemAgreeOnTheMercadeCapsule) { mf_whole_curve("mf_fig11_mercade"); }
 TEST(CrosscheckCurve, ShootingAndFemAgreeOnTheEqn17Capsule) { mf_whole_curve("mf_fig11_eqn17"); }
+
+// Issue 9 item 7: each solver's parameter derivatives from its own residual agree (the two
+// share the laws and potentials, not the discretisation).
+TEST(CrosscheckCurve, ShootingAndFemDerivativesAgreeOnDefinity) {
+  const auto dir = scratch("derivatives");
+  const auto j = crosscheck(fs::path(AFM_SOURCE_DIR) / "cases/definity_fig7.toml", dir,
+                            "--points 20 --derivatives area_dilatation_modulus,bending_modulus,w0");
+  ASSERT_FALSE(j.is_null());
+  for (const char* key : {"area_dilatation_modulus", "bending_modulus", "w0"}) {
+    const auto& d = j["derivatives"][key];
+    ASSERT_TRUE(d.is_object()) << key;
+    EXPECT_LT(d["relative"].get<double>(), 1e-3) << key; // measured 7.6e-7, 2.8e-6, 3.6e-5
+    EXPECT_GT(d["max_abs_N_per_unit"].get<double>(), 0.0) << key;
+    std::printf("Definity dF/d%s: shooting vs FEM %.2e of its largest value\n", key, d["relative"].get<double>());
+  }
+  fs::remove_all(dir);
+}

@@ -9,9 +9,12 @@
 
 #include "analysis/curve_compare.hpp"
 #include "app/commands.hpp"
+#include "app/crosscheck_derivatives.hpp"
 #include "app/mesh_check.hpp"
 #include "app/run_overrides.hpp"
 #include "app/watchdog.hpp"
+#include "sim/case_keys.hpp"
+#include "sim/curve_derivatives.hpp"
 #include "sim/solver_factory.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
@@ -26,7 +29,20 @@ struct CrosscheckOptions {
   std::string elements, points; ///< as typed (checked by io::check_run); empty: the case's
   double tolerance = 5e-3;
   double solve_timeout = 300; ///< seconds without a finished solve before the run ends (0: none)
+  std::string derivatives;    ///< KEY[,KEY...]: compare the solvers' dF/dKEY too
+  double derivative_tolerance = 1e-2;
 };
+
+std::vector<std::string> split_keys(const std::string& list) {
+  std::vector<std::string> keys;
+  std::size_t a = 0;
+  while (!list.empty() && a <= list.size()) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    keys.push_back(list.substr(a, b - a));
+    a = b + 1;
+  }
+  return keys;
+}
 
 /// A solver outcome (no contact, nothing to compare): exit code 3, not bad input.
 struct Stopped : std::runtime_error {
@@ -102,10 +118,23 @@ int run_crosscheck(CrosscheckOptions o) {
   if (o.out_dir.empty()) o.out_dir = "out/" + c.name + "/crosscheck";
   std::optional<analysis::SampledCurve> external;
   if (!o.against.empty()) external = analysis::read_force_csv(o.against); // fail before tracing
+  const std::vector<std::string> dkeys = split_keys(o.derivatives);
+  if (!dkeys.empty() && external) throw std::invalid_argument("--derivatives compares the shooting solver with the FEM; it cannot be used with --against");
+  for (const auto& k : dkeys) {
+    try {
+      (void)sim::get_key(c, k);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--derivatives: " + std::string(e.what()));
+    }
+    if (sim::derivatives_need_pole_to_pole(c, {k}))
+      throw std::invalid_argument("--derivatives " + k + ": a one-wall key on this symmetric case needs the pole-to-pole "
+                                  "shooting solver, which crosscheck does not trace; use w0, delta_a or hamaker (both walls)");
+  }
   const model::Model m = model::make_model(c);
   const double L = m.scales.length;
   analysis::CurveComparison cmp;
   nlohmann::json extra;
+  std::optional<DerivativeComparison> derivatives;
 
   if (!external) {
     std::printf("afmshell crosscheck: %s, shooting vs FEM, %d points to Delta_C = %.1f nm\n", c.name.c_str(),
@@ -132,6 +161,16 @@ int run_crosscheck(CrosscheckOptions o) {
              {"interpolated_samples", {{a.name, sa.interpolated}, {b.name, sb.interpolated}}}};
     print_solve_notes(sa);
     print_solve_notes(sb);
+    if (!dkeys.empty()) {
+      std::vector<double> dgrid;
+      for (std::size_t k = 0; k < grid.size(); k += std::max<std::size_t>(1, grid.size() / 10)) dgrid.push_back(grid[k]);
+      try {
+        derivatives = compare_derivatives(c, dkeys, {a.solver.get(), &a.curve, a.name}, {b.solver.get(), &b.curve, b.name},
+                                          dgrid, o.derivative_tolerance);
+      } catch (const std::runtime_error& e) {
+        throw Stopped(std::string("--derivatives: ") + e.what());
+      }
+    }
     if (!a.curve.complete || !b.curve.complete)
       std::printf("  note: a curve stopped early; compared up to Delta_C = %.1f nm only\n", end * 1e9);
   } else {
@@ -160,13 +199,16 @@ int run_crosscheck(CrosscheckOptions o) {
   std::printf("  compared at common Delta_C values, each afmshell curve solved exactly at z_cs = z_cs(F=0) - Delta_C%s\n",
               cmp.interpolated_points > 0 ? " (except the points marked interpolated)" : "");
   std::cout << analysis::format_report(cmp);
+  if (derivatives) std::cout << derivatives->report;
+  const bool agree = cmp.agree() && (!derivatives || derivatives->agree);
   std::filesystem::create_directories(o.out_dir);
   nlohmann::json j = analysis::to_json(cmp);
   j["case"] = c.name;
   j["run"] = extra;
+  if (derivatives) j["derivatives"] = derivatives->json;
   io::write_text_atomically(o.out_dir + "/crosscheck.json", j.dump(2) + "\n");
-  std::printf("  %s; wrote %s/crosscheck.json\n", cmp.agree() ? "AGREE" : "DISAGREE (exit code 4)", o.out_dir.c_str());
-  return cmp.agree() ? 0 : 4;
+  std::printf("  %s; wrote %s/crosscheck.json\n", agree ? "AGREE" : "DISAGREE (exit code 4)", o.out_dir.c_str());
+  return agree ? 0 : 4;
 }
 
 } // namespace
@@ -188,6 +230,12 @@ void add_crosscheck_command(CLI::App& app) {
                   "CSV with a deformation and a force column, units in the header (delta_c_m,force_N; "
                   "Deformation (nm),Force (nN))")->check(CLI::ExistingFile);
   sub->add_option("--solver", opts->solver, "afmshell solver for --against: shooting (default) | fem");
+  sub->add_option("--derivatives", opts->derivatives,
+                  "KEY[,KEY...]: also compare the solvers' dF/dKEY at fixed Delta_C (docs/derivatives.md), at 10 of "
+                  "the comparison points");
+  sub->add_option("--derivative-tolerance", opts->derivative_tolerance,
+                  "allowed |d(dF/dKEY)| relative to the largest |dF/dKEY| (default 0.01)")
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--solve-timeout", opts->solve_timeout,
                   "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
                   "default 300)")
