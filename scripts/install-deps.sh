@@ -6,6 +6,8 @@ pkgs=(build-essential cmake pkg-config
       libsundials-dev libeigen3-dev libboost-dev libgsl-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libzip-dev python3-matplotlib python3-numpy
+      # the Python module (python/, docs/python.md) and its pytest suite
+      pybind11-dev python3-pybind11 python3-pytest
       # libzip's CMake package names its tools' binaries, and find_package(libzip) fails
       # without them (Debian 12 packages them apart from libzip-dev)
       zipcmp zipmerge ziptool
