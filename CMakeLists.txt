@@ -45,6 +45,7 @@ file(GLOB_RECURSE AFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/path/*.cpp
   ${CMAKE_SOURCE_DIR}/src/analysis/*.cpp)
 add_library(afm_core STATIC ${AFM_CORE_SOURCES})
+set_target_properties(afm_core PROPERTIES POSITION_INDEPENDENT_CODE ON) # linked into the Python module
 target_include_directories(afm_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(afm_core PRIVATE -Wall -Wextra)
 target_link_libraries(afm_core PUBLIC
