@@ -1,0 +1,122 @@
+// The fit's round trip without the inverse crime (issue 11, "What it must show"): curves
+// generated with the FEM solver on a fine mesh (600 elements), sampled at 1000 rows with
+// Gaussian noise of 1-2 % of F_max (fixed seeds), fitted with the shooting solver (odeint)
+// from starts 35-40 % off, the contact shift free. Noise-free FEM data come back to 1e-6 (the
+// two solvers agree), so what remains is statistical: the tolerances are 5 % and 4 standard
+// errors, and the standard errors of these settings are 1-2 % (docs/fitting.md).
+// Also: the forward-difference Jacobian against a central difference and against the curve's
+// implicit-function derivatives (--jacobian ift), once.
+// Takes 35 s CPU on the 2-core machine (lipid 15 s, polymer 12 s, derivatives 8 s); 100 s wall
+// when the machine was shared (load 10).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "analysis/fit.hpp"
+#include "problems/cases.hpp"
+#include "sim/case_keys.hpp"
+
+namespace afm {
+namespace {
+
+/// `truth`'s curve from the FEM solver (600 elements, 60 points) at `rows` rows up to `top`,
+/// with Gaussian noise of `noise` x F_max.
+analysis::DeformationData fem_data(model::Case truth, double top, int rows, double noise, unsigned seed) {
+  truth.run.solver = model::SolverKind::Fem;
+  truth.run.segments = 600;
+  truth.run.points = 60;
+  truth.run.max_deformation = top * 1.02;
+  const sim::SimulatedCurve s = sim::simulate(truth);
+  EXPECT_TRUE(s.complete) << s.reason;
+  analysis::DeformationData d;
+  d.source = "fem";
+  d.kind = "deformation-csv";
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double fmax = *s.force_at(top);
+  for (int i = 1; i <= rows; ++i) {
+    const double x = top * i / rows;
+    d.delta_c.push_back(x);
+    d.force.push_back(*s.force_at(x) + noise * fmax * gauss(rng));
+  }
+  return d;
+}
+
+analysis::FitOptions fit_options(std::vector<std::string> free) {
+  analysis::FitOptions o;
+  o.free = std::move(free);
+  o.start = "case";
+  o.curve_points = 40;
+  o.profile_points = 0;
+  return o;
+}
+
+void expect_recovered(const analysis::FitValue& v, double truth) {
+  ASSERT_TRUE(v.stderr_) << v.name;
+  std::printf("  %s = %.5g +- %.2g (truth %.5g, start %.5g)\n", v.name.c_str(), v.value, *v.stderr_, truth, v.start);
+  EXPECT_NEAR(v.value / truth, 1.0, 0.05) << v.name << " = " << v.value << " +- " << *v.stderr_;
+  EXPECT_LT(std::abs(v.value - truth), 4 * *v.stderr_) << v.name;
+  EXPECT_LT(*v.stderr_ / truth, 0.02) << v.name;
+}
+
+TEST(FitRoundTrip, LipidShellChiAndKbFromAFemCurve) {
+  model::Case truth = testcases::repo_case("definity_fig7"); // chi = 0.19 N/m, kb = 5.8e-16 N m
+  truth.run.integrator = "odeint";
+  const auto data = fem_data(truth, 400e-9, 1000, 0.01, 1);
+  model::Case start = truth;
+  sim::set_key(start, "area_dilatation_modulus", 0.19 * 1.4);
+  sim::set_key(start, "bending_modulus", 5.8e-16 * 0.6);
+  const auto r = analysis::fit(data, start, fit_options({"area_dilatation_modulus", "bending_modulus"}));
+  ASSERT_TRUE(r.converged()) << r.reason;
+  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
+  expect_recovered(r.values[0], 0.19);
+  expect_recovered(r.values[1], 5.8e-16);
+  EXPECT_LT(std::abs(r.values[2].value), 4 * *r.values[2].stderr_); // no contact shift was put in
+  EXPECT_NEAR(r.noise_N / (0.01 * data.force.back()), 1.0, 0.1);
+  EXPECT_LE(r.iterations, 10);
+}
+
+TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
+  model::Case truth = testcases::repo_case("pahpss_fig4"); // E = 252 MPa, h = 25 nm; buckling at Delta_C ~ 125 nm
+  truth.run.integrator = "odeint";
+  const auto data = fem_data(truth, 100e-9, 1000, 0.02, 2);
+  model::Case start = truth;
+  sim::set_key(start, "youngs_modulus", 252e6 * 0.65);
+  const auto r = analysis::fit(data, start, fit_options({"youngs_modulus"}));
+  ASSERT_TRUE(r.converged()) << r.reason;
+  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
+  expect_recovered(r.values[0], 252e6);
+}
+
+TEST(FitRoundTrip, ForwardDifferencesAgreeWithCentralAndImplicitDerivatives) {
+  // Step 1e-4 in ln E: truncation ~ 1e-4 x F''/F' relative, below the curves' own noise from
+  // the moving point layout (docs/fitting.md); both must agree to 1e-3 of max |dF/d ln E|.
+  model::Case c = testcases::repo_case("pahpss_fig4");
+  c.run.integrator = "odeint";
+  c.run.points = 40;
+  c.run.max_deformation = 110e-9;
+  const sim::SimulatedCurve s = sim::simulate(c);
+  std::vector<double> t;
+  for (int i = 1; i <= 20; ++i) t.push_back(5e-9 * i);
+  const analysis::CurveFn plain = [](const model::Case& cs) { return sim::simulate(cs); };
+  std::vector<std::vector<double>> fwd, ctr, ift;
+  std::string why;
+  const std::vector<std::string> keys{"youngs_modulus"};
+  ASSERT_TRUE(analysis::finite_difference_derivatives(plain, 1e-4)(c, keys, s, t, fwd, why)) << why;
+  ASSERT_TRUE(analysis::finite_difference_derivatives(plain, 1e-4, true)(c, keys, s, t, ctr, why)) << why;
+  const analysis::CurveSource implicit = analysis::implicit_derivative_source(keys);
+  const sim::SimulatedCurve sd = implicit.simulate(c);
+  ASSERT_TRUE(implicit.derivatives(c, keys, sd, t, ift, why)) << why;
+  double scale = 0;
+  for (double d : ctr[0]) scale = std::max(scale, std::abs(d));
+  ASSERT_GT(scale, 0);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(fwd[0][i], ctr[0][i], 1e-3 * scale) << "Delta_C = " << t[i];
+    EXPECT_NEAR(ift[0][i], ctr[0][i], 1e-3 * scale) << "Delta_C = " << t[i];
+  }
+}
+
+} // namespace
+} // namespace afm
