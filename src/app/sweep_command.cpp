@@ -1,0 +1,181 @@
+// `afmshell sweep`: one curve per point of a grid over case keys and dimensionless groups, on a
+// pool of threads; DIR/sweep.csv, DIR/sweep.json, DIR/points/NNNN/ (docs/sweeps.md).
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/commands.hpp"
+#include "app/run_overrides.hpp"
+#include "io/case_file.hpp"
+#include "io/results_writer.hpp"
+#include "io/units.hpp"
+#include "model/model.hpp"
+#include "sim/sweep.hpp"
+#include "sim/sweep_groups.hpp"
+#include "sim/sweep_table.hpp"
+
+namespace afm::app {
+namespace {
+
+struct SweepOptions {
+  std::string case_path, out_dir, at, max_deformation;
+  std::vector<std::string> vary;
+  RunOverrides run;
+  int threads = 0;
+  double point_timeout = 0;
+  bool resume = false, fresh = false, quiet = false, verbose = false;
+};
+
+std::vector<double> parse_at(const std::string& text) {
+  std::vector<double> out;
+  if (text.empty()) return out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item.find_first_not_of(" \t") == std::string::npos)
+      throw std::invalid_argument("--at " + text + ": an empty value; expected Delta_C values such as 50nm,100nm");
+    out.push_back(io::parse_quantity(item, io::Dimension::Length, "--at"));
+  }
+  return out;
+}
+
+/// The case file's text and every override: what makes two runs' base cases the same.
+std::string case_identity(const SweepOptions& o) {
+  std::ifstream f(o.case_path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  const RunOverrides& r = o.run;
+  return s.str() + "\n--solver " + r.solver + " --integrator " + r.integrator + " --continuation " + r.continuation +
+         " --points " + r.points + " --tolerance " + r.tolerance + " --segments " + r.segments + " --elements " +
+         r.elements + " --max-deformation " + o.max_deformation;
+}
+
+std::string axis_summary(const sim::SweepGrid& g) {
+  std::string s;
+  for (const auto& a : g.axes) s += (s.empty() ? "" : " x ") + a.key + " " + std::to_string(a.values.size());
+  return s;
+}
+
+/// One line on stderr, redrawn: points done, failures, time elapsed and left.
+void draw_progress(const sim::SweepProgress& p) {
+  const std::size_t computed = p.finished - p.resumed;
+  char left[32] = "?";
+  if (computed > 0)
+    std::snprintf(left, sizeof left, "%.0f s",
+                  p.elapsed_s / static_cast<double>(computed) * static_cast<double>(p.to_compute - computed));
+  std::fprintf(stderr, "\r  %zu/%zu points (%zu resumed, %zu not complete)  %5.1f%%  %6.0f s elapsed, ~%s left   ",
+               p.finished, p.total, p.resumed, p.not_complete, 100.0 * static_cast<double>(p.finished) / p.total,
+               p.elapsed_s, left);
+}
+
+int run_sweep_command(const SweepOptions& o) {
+  if (o.resume && o.fresh) throw std::invalid_argument("--resume and --fresh exclude each other");
+  sim::SweepSpec s;
+  s.base = io::read_case(o.case_path);
+  apply_overrides(s.base, o.run);
+  if (!o.max_deformation.empty()) {
+    const double d = io::parse_quantity(o.max_deformation, io::Dimension::Length, "--max-deformation");
+    if (!(d > 0)) throw std::invalid_argument("--max-deformation " + o.max_deformation + ": must be > 0");
+    s.base.run.max_deformation = d;
+  }
+  model::make_model(s.base);
+  std::vector<sim::SweepAxis> axes;
+  for (const std::string& v : o.vary) axes.push_back(sim::parse_axis(v));
+  s.grid = sim::make_grid(std::move(axes), s.base);
+  for (std::size_t i = 0; i < s.grid.size(); ++i) model::make_model(sim::point_case(s.base, s.grid, i));
+  s.at_m = parse_at(o.at);
+  s.threads = o.threads;
+  s.point_timeout_s = o.point_timeout;
+  s.case_identity = case_identity(o);
+  s.dir = o.out_dir.empty() ? "out/" + s.base.name + "-sweep" : o.out_dir;
+
+  if (!o.quiet) {
+    std::printf("afmshell sweep: %s, %zu points (%s, grid order: first axis slowest), max_deformation %.4g nm, "
+                "%d points per curve, %s integrator\n",
+                s.base.name.c_str(), s.grid.size(), axis_summary(s.grid).c_str(), s.base.run.max_deformation * 1e9,
+                s.base.run.points, s.base.run.integrator.c_str());
+    for (const auto& a : s.grid.axes)
+      if (a.group) std::printf("  %s\n", sim::group_statement(s.base, a.key).c_str());
+  }
+  sim::prepare_sweep_dir(s, o.resume, o.fresh);
+  const bool tty = !o.quiet && isatty(STDERR_FILENO);
+  bool drawn = false;
+  const sim::SweepResult result = sim::run_sweep(s, [&](const sim::SweepProgress& p, const sim::PointRecord& r) {
+    if (o.verbose && !r.resumed) {
+      if (drawn) std::fprintf(stderr, "\n");
+      std::fprintf(stderr, "  point %zu: %s%s%s (%.1f s)\n", r.index, r.status.c_str(), r.reason.empty() ? "" : ": ",
+                   io::finite_text(r.reason).c_str(), r.seconds);
+    }
+    if (tty) draw_progress(p), drawn = true;
+  });
+  if (drawn) std::fprintf(stderr, "\n");
+  sim::write_sweep(s, result);
+
+  std::size_t complete = 0, stopped = 0, failed = 0;
+  for (const auto& r : result.points)
+    (r.status == "complete" ? complete : r.status == "stopped" ? stopped : failed)++;
+  if (!o.quiet) {
+    const std::size_t computed = result.points.size() - result.resumed;
+    std::printf("  %zu complete, %zu stopped early, %zu failed; %zu computed in %.1f s on %d thread%s (%.2f points/s), "
+                "%zu resumed\n",
+                complete, stopped, failed, computed, result.seconds, result.threads, result.threads == 1 ? "" : "s",
+                result.seconds > 0 ? computed / result.seconds : 0.0, result.resumed);
+    std::printf("  wrote %s/sweep.csv, sweep.json, points/\n", s.dir.c_str());
+  }
+  return complete == result.points.size() ? 0 : 3;
+}
+
+void add_sweep_command(CLI::App& app) {
+  auto o = std::make_shared<SweepOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sweep",
+      "Trace one curve per point of a grid over case keys or dimensionless groups, in parallel: writes "
+      "DIR/sweep.csv (one row per point in grid order: values, status, buckling point, regime sequence, linear "
+      "slope, F at --at), DIR/sweep.json and DIR/points/NNNN/{curve.csv,metadata.json}. A sweep of the same case "
+      "and grid in DIR resumes. Exit code 0 every point complete, 2 bad input, 3 when a point stopped early or "
+      "failed (its row says why).");
+  sub->add_option("case", o->case_path, "case file (TOML, SI units; see cases/)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--vary", o->vary,
+                  "KEY=START:STOP:N (linear), KEY=START:STOP:N:log, or KEY=v1,v2,...; values with units (\"50 nm\") "
+                  "or SI. KEY: a case key (radius, youngs_modulus, thickness, area_dilatation_modulus, "
+                  "bending_modulus, poisson_ratio, ambient_pressure, w0, cantilever.w0, delta_a, ...) or a "
+                  "dimensionless group (kb_hat, PA_hat, W0_hat, gamma_hat, dA_hat, A_hat; solved for one case input, "
+                  "chi and R0 held). Repeat for more axes.")
+      ->required()
+      ->allow_extra_args(false)
+      ->take_all();
+  sub->add_option("--threads,-j", o->threads, "worker threads (default: the machine's hardware threads)")
+      ->check(CLI::Range(1, 1024));
+  sub->add_option("--at", o->at, "Delta_C values at which the table gives F, e.g. 50nm,100nm");
+  sub->add_option("--out,-o", o->out_dir, "output directory (default out/<case name>-sweep)");
+  sub->add_flag("--resume", o->resume, "require DIR to hold a sweep of this case and grid, and finish it");
+  sub->add_flag("--fresh", o->fresh, "remove DIR's points/, sweep.csv and sweep.json first and compute every point");
+  sub->add_option("--max-deformation", o->max_deformation, "override [run] max_deformation, e.g. \"300 nm\"");
+  sub->add_option("--solver", o->run.solver, "override [run] solver: shooting | fem");
+  sub->add_option("--integrator", o->run.integrator, "override [run] integrator: cvodes | odeint");
+  sub->add_option("--continuation", o->run.continuation, "override [run] continuation: natural | arclength");
+  sub->add_option("--points", o->run.points, "override [run] points (per curve, 2..100000)");
+  sub->add_option("--tolerance", o->run.tolerance, "override [run] tolerance");
+  sub->add_option("--segments", o->run.segments, "override [run] segments");
+  sub->add_option("--elements", o->run.elements, "FEM elements (solver fem)");
+  sub->add_option("--point-timeout", o->point_timeout,
+                  "seconds after which a point still solving fails (checked between solves; 0 = none, the default, "
+                  "which keeps the table independent of the machine's load)")
+      ->check(CLI::Range(0.0, 1e7));
+  sub->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
+  sub->add_flag("--verbose,-v", o->verbose, "one line per computed point on stderr");
+  sub->callback([o]() {
+    const int rc = run_sweep_command(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+} // namespace
+
+const bool registered = register_command(70, add_sweep_command);
+
+} // namespace afm::app

@@ -1,0 +1,118 @@
+// The per-point record of a sweep: identities, DIR/points/NNNN/metadata.json written and read.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/sweep.hpp"
+#include "sim/sweep_record.hpp"
+
+#include "io/results_writer.hpp"
+
+namespace afm::sim {
+namespace fs = std::filesystem;
+namespace {
+
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+std::string exact(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+std::optional<double> opt(const nlohmann::json& j) {
+  return j.is_number() ? std::optional<double>(j.get<double>()) : std::nullopt;
+}
+
+} // namespace
+
+std::string sweep_identity(const SweepSpec& s) {
+  std::string t = s.case_identity + "\n";
+  for (const SweepAxis& a : s.grid.axes) {
+    t += a.key + "=";
+    for (double v : a.values) t += exact(v) + ",";
+    t += "\n";
+  }
+  return fnv1a(t);
+}
+
+std::string point_identity(const SweepSpec& s, std::size_t index) {
+  std::string t = s.case_identity + "\n";
+  const auto v = s.grid.values(index);
+  for (std::size_t k = 0; k < v.size(); ++k) t += s.grid.axes[k].key + "=" + exact(v[k]) + "\n";
+  return fnv1a(t);
+}
+
+std::string point_dir(const SweepSpec& s, std::size_t index) {
+  const int width = std::max<int>(4, static_cast<int>(std::to_string(s.grid.size() - 1).size()));
+  char b[32];
+  std::snprintf(b, sizeof b, "%0*zu", width, index);
+  return (fs::path(s.dir) / "points" / b).string();
+}
+
+nlohmann::json record_json(const SweepSpec& s, const PointRecord& r) {
+  nlohmann::json values = nlohmann::json::object();
+  for (std::size_t k = 0; k < r.values.size(); ++k) values[s.grid.axes[k].key] = r.values[k];
+  return {{"identity", point_identity(s, r.index)},
+          {"index", r.index},
+          {"values", values},
+          {"status", r.status},
+          {"reason", io::finite_text(r.reason)},
+          {"seconds", r.seconds},
+          {"buckling_delta_c_m", opt(r.buckling_delta_c_m)},
+          {"buckling_force_N", opt(r.buckling_force_N)},
+          {"delta_c_m", r.delta_c_m},
+          {"force_N", r.force_N},
+          {"approach_delta_c_m", r.approach_delta_c_m},
+          {"approach_force_N", r.approach_force_N}};
+}
+
+void begin_point(const SweepSpec& s, std::size_t index) {
+  const fs::path d = point_dir(s, index);
+  fs::create_directories(d);
+  fs::remove(d / "metadata.json"); // the done-marker goes first, so a crash leaves an unfinished point
+  fs::remove(d / "curve.csv");
+}
+
+void finish_point(const SweepSpec& s, const PointRecord& r, nlohmann::json metadata) {
+  metadata["sweep_point"] = record_json(s, r);
+  io::write_text_atomically((fs::path(point_dir(s, r.index)) / "metadata.json").string(), metadata.dump(1) + "\n");
+}
+
+std::optional<PointRecord> read_point(const SweepSpec& s, std::size_t index) {
+  std::ifstream f(fs::path(point_dir(s, index)) / "metadata.json");
+  if (!f) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(f).at("sweep_point");
+    if (j.at("identity").get<std::string>() != point_identity(s, index)) return std::nullopt;
+    PointRecord r;
+    r.index = index;
+    r.values = s.grid.values(index);
+    r.status = j.at("status").get<std::string>();
+    r.reason = j.at("reason").get<std::string>();
+    r.seconds = j.at("seconds").get<double>();
+    r.buckling_delta_c_m = opt(j.at("buckling_delta_c_m"));
+    r.buckling_force_N = opt(j.at("buckling_force_N"));
+    r.delta_c_m = j.at("delta_c_m").get<std::vector<double>>();
+    r.force_N = j.at("force_N").get<std::vector<double>>();
+    r.approach_delta_c_m = j.at("approach_delta_c_m").get<std::vector<double>>();
+    r.approach_force_N = j.at("approach_force_N").get<std::vector<double>>();
+    if (r.delta_c_m.size() != r.force_N.size() || r.approach_delta_c_m.size() != r.approach_force_N.size())
+      return std::nullopt;
+    r.resumed = true;
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt; // unreadable: computed again
+  }
+}
+
+} // namespace afm::sim

@@ -1,0 +1,133 @@
+// Sweeps that trace curves (very short ones: the Definity bubble to Delta_C = 40 nm on 4
+// points with the odeint integrator, ~0.2 s each): the table does not depend on the thread
+// count, an interrupted sweep resumes without recomputing, a failed point is a row with its
+// reason, and the command's own resume and refusal.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "problems/cases.hpp"
+#include "problems/cli.hpp"
+#include "sim/sweep.hpp"
+#include "sim/sweep_table.hpp"
+
+namespace afm {
+namespace {
+namespace fs = std::filesystem;
+
+sim::SweepSpec tiny_sweep(const std::string& dir, std::vector<std::string> vary, int threads) {
+  sim::SweepSpec s;
+  s.base = testcases::definity(40e-9);
+  s.base.run.points = 4;
+  s.base.run.integrator = "odeint";
+  s.case_identity = "definity, 40 nm, 4 points, odeint";
+  std::vector<sim::SweepAxis> axes;
+  for (const auto& v : vary) axes.push_back(sim::parse_axis(v));
+  s.grid = sim::make_grid(std::move(axes), s.base);
+  s.at_m = {10e-9, 30e-9, 100e-9};
+  s.threads = threads;
+  s.dir = dir;
+  return s;
+}
+
+sim::SweepResult run(const sim::SweepSpec& s) {
+  sim::prepare_sweep_dir(s, false, false);
+  const sim::SweepResult r = sim::run_sweep(s);
+  sim::write_sweep(s, r);
+  return r;
+}
+
+TEST(Sweep, OneAndTwoThreadsWriteTheSameTableAndCurves) {
+  const std::string dir = testcases::scratch_dir("sweep_threads");
+  const std::vector<std::string> vary{"kb_hat=3e-4,1e-3", "PA_hat=0.5:1.1:2"};
+  const auto one = tiny_sweep(dir + "/one", vary, 1), two = tiny_sweep(dir + "/two", vary, 2);
+  const sim::SweepResult r1 = run(one), r2 = run(two);
+  EXPECT_EQ(r1.threads, 1);
+  EXPECT_EQ(r2.threads, 2);
+  const std::string t1 = testcases::slurp(dir + "/one/sweep.csv");
+  ASSERT_FALSE(t1.empty());
+  EXPECT_EQ(t1, testcases::slurp(dir + "/two/sweep.csv"));
+  for (std::size_t i = 0; i < one.grid.size(); ++i) {
+    EXPECT_EQ(r1.points[i].status, "complete") << r1.points[i].reason;
+    const std::string c1 = testcases::slurp(sim::point_dir(one, i) + "/curve.csv");
+    EXPECT_GT(c1.size(), 100u);
+    EXPECT_EQ(c1, testcases::slurp(sim::point_dir(two, i) + "/curve.csv")) << i;
+  }
+  // rows in grid order, F at 30 nm given, at 100 nm (beyond the curve) empty
+  const auto row = sim::sweep_row(one, r1.points[3]);
+  const auto head = sim::sweep_header(one);
+  EXPECT_EQ(row[0], "3");
+  EXPECT_EQ(row[1], "0.001");
+  EXPECT_EQ(row[2], "1.1");
+  EXPECT_FALSE(row[head.size() - 2].empty());
+  EXPECT_TRUE(row.back().empty());
+}
+
+TEST(Sweep, AnInterruptedSweepResumesWithoutRecomputing) {
+  const std::string dir = testcases::scratch_dir("sweep_resume") + "/out";
+  const auto s = tiny_sweep(dir, {"PA_hat=0.5,0.8,1.1"}, 2);
+  run(s);
+  const std::string table = testcases::slurp(dir + "/sweep.csv");
+  fs::remove(sim::point_dir(s, 1) + "/metadata.json"); // killed while point 1 ran
+  fs::remove(dir + "/sweep.csv");
+  const auto t0 = fs::last_write_time(sim::point_dir(s, 0) + "/curve.csv");
+  std::size_t resumed_reports = 0;
+  sim::prepare_sweep_dir(s, true, false);
+  const sim::SweepResult r = sim::run_sweep(s, [&](const sim::SweepProgress&, const sim::PointRecord& p) {
+    resumed_reports += p.resumed;
+  });
+  sim::write_sweep(s, r);
+  EXPECT_EQ(r.resumed, 2u);
+  EXPECT_EQ(resumed_reports, 2u);
+  EXPECT_TRUE(r.points[0].resumed);
+  EXPECT_FALSE(r.points[1].resumed);
+  EXPECT_EQ(fs::last_write_time(sim::point_dir(s, 0) + "/curve.csv"), t0);
+  EXPECT_EQ(testcases::slurp(dir + "/sweep.csv"), table);
+  // another grid in the same folder is refused, unless fresh
+  const auto other = tiny_sweep(dir, {"PA_hat=0.5,0.8"}, 1);
+  EXPECT_THROW(sim::prepare_sweep_dir(other, false, false), std::invalid_argument);
+  EXPECT_NO_THROW(sim::prepare_sweep_dir(other, false, true));
+  EXPECT_FALSE(fs::exists(sim::point_dir(s, 2)));
+}
+
+TEST(Sweep, AFailedPointIsARowWithItsReason) {
+  const std::string dir = testcases::scratch_dir("sweep_failed") + "/out";
+  auto s = tiny_sweep(dir, {"W0_hat=0,5.2e-4"}, 2); // w0 = 0: make_model refuses the point
+  const sim::SweepResult r = run(s);
+  EXPECT_EQ(r.points[0].status, "failed");
+  EXPECT_NE(r.points[0].reason.find("w0 must be > 0"), std::string::npos) << r.points[0].reason;
+  EXPECT_EQ(r.points[1].status, "complete") << r.points[1].reason;
+  const std::string table = testcases::slurp(dir + "/sweep.csv");
+  EXPECT_NE(table.find("\n0,0,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",failed,\"[cantilever] w0 must be > 0"), std::string::npos) << table;
+  EXPECT_TRUE(fs::exists(sim::point_dir(s, 0) + "/metadata.json")); // recorded: not tried again
+  EXPECT_EQ(sim::run_sweep(s).resumed, 2u);
+
+  s.point_timeout_s = 1e-9;
+  s.dir = dir + "_timeout";
+  const sim::SweepResult t = run(s);
+  EXPECT_EQ(t.points[1].status, "failed");
+  EXPECT_NE(t.points[1].reason.find("--point-timeout"), std::string::npos) << t.points[1].reason;
+}
+
+TEST(Sweep, TheCommandResumesAndRefusesAnotherGrid) {
+  using testcases::run_afmshell;
+  const std::string dir = testcases::scratch_dir("sweep_command");
+  const std::string base = "sweep " + std::string(AFM_SOURCE_DIR) +
+                           "/cases/definity_fig7.toml --points 4 --integrator odeint --max-deformation 40nm -j2 "
+                           "--at 20nm -o " + dir + "/out ";
+  std::string out;
+  ASSERT_EQ(run_afmshell(base + "--vary kb_hat=5e-4,1e-3", dir, out), 0) << out;
+  EXPECT_NE(out.find("kb_hat -> bending_modulus = kb_hat chi R0^2"), std::string::npos) << out;
+  const std::string table = testcases::slurp(dir + "/out/sweep.csv");
+  EXPECT_NE(table.find("F_at_20nm_N"), std::string::npos) << table;
+  ASSERT_EQ(run_afmshell(base + "--vary kb_hat=5e-4,1e-3", dir, out), 0) << out;
+  EXPECT_NE(out.find("2 resumed"), std::string::npos) << out;
+  EXPECT_EQ(testcases::slurp(dir + "/out/sweep.csv"), table);
+  EXPECT_EQ(run_afmshell(base + "--vary kb_hat=5e-4", dir, out), 2);
+  EXPECT_NE(out.find("another case or grid"), std::string::npos) << out;
+  EXPECT_EQ(run_afmshell(base + "--vary kb_hat=5e-4 --fresh -q", dir, out), 0) << out;
+}
+
+} // namespace
+} // namespace afm
