@@ -1,0 +1,101 @@
+#pragma once
+// The sim-to-real gap diagnosis (issue 13; docs/diagnosis.md, INVERSE.md section 3): where a
+// measured curve departs from the base model, which effect of the library (model/effects.hpp)
+// explains it, and how far the gap shrinks once that effect is added.
+//
+//   noise floor   sigma: --noise, else the data's baseline noise (instrument files), else the
+//                 rows before contact (rms of first differences / sqrt 2), else the same on the
+//                 residual of the base fit;
+//   where         the base fit on the trusted part (Delta_C <= trusted_fraction x the largest
+//                 Delta_C, and before the start curve's first buckle), its prediction of the
+//                 rest; the onset is the hinge change point of r_i / sigma;
+//   which         every candidate effect refitted with the base keys over the whole curve;
+//                 Lambda = (rss_0 - rss_k) / sigma^2 ~ chi^2(p_k) under "no effect" (nested);
+//                 AIC/BIC from analysis::fit_statistics;
+//   verdict       "none" | an effect name | "unexplained" (rules in docs/diagnosis.md).
+#include <optional>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+
+#include "analysis/deformation_data.hpp"
+#include "analysis/fit.hpp"
+#include "model/case.hpp"
+
+namespace afm::analysis {
+
+/// sigma of white noise on a smooth signal: rms of first differences / sqrt(2). nullopt for
+/// fewer than 3 values.
+std::optional<double> difference_noise(const std::vector<double>& values);
+
+/// The hinge change point of standardised residuals z_i at positions x_i (ascending):
+/// z = 0 before x_k, z = b (x - x_k) after, fitted by least squares for every k.
+struct ChangePoint {
+  bool found = false;       ///< Delta chi^2 above the threshold
+  std::size_t index = 0;    ///< first row of the gap
+  double onset = 0;         ///< x_k
+  double lo = 0, hi = 0;    ///< x_k with chi^2 within 2 of the best (likelihood profile, ~95 %)
+  double delta_chi2 = 0;    ///< sum z^2 - rss(best hinge)
+  double threshold = 0;     ///< 2 ln n + 6: a Bonferroni-type bar for a scan over n positions
+};
+ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& z);
+
+struct DiagnoseOptions {
+  std::vector<std::string> free;        ///< base keys; empty: the case's form's moduli
+  std::optional<double> noise;          ///< sigma [N]
+  double trusted_fraction = 0.3;        ///< of the largest Delta_C, for the "where" fit
+  std::vector<std::string> exclude;     ///< effects left out of the library (leave-one-out)
+  bool physical = true;                 ///< physical and core candidates (need new solves)
+  int curve_points = 40;
+  int max_iterations = 30;
+  CurveSource source;                   ///< the physics (sim::simulate by default); tests inject
+  std::function<void(const std::string&)> progress;
+};
+
+struct CandidateResult {
+  std::string effect;
+  std::string kind;                     ///< physical | measurement | core
+  std::string status = "skipped";       ///< converged | not-converged | failed | skipped
+  std::string reason;
+  std::vector<std::string> keys;        ///< its parameters (case keys)
+  nlohmann::json parameters = nlohmann::json::object(); ///< {key: {value, stderr, plausible}}
+  double delta_aic = 0, delta_bic = 0, lrt = 0, lrt_p = 1;
+  double rms_before_N = 0, rms_after_N = 0, max_before_N = 0, max_after_N = 0;
+  double chi2_dof = 0;
+  bool separable = true, plausible = true;
+  std::string confounded_with;          ///< a base key or another candidate
+  std::vector<std::optional<double>> model; ///< at every data row
+};
+
+struct Diagnosis {
+  std::string status = "failed", reason;
+  std::string verdict;                  ///< effect name | none | unexplained
+  std::string verdict_reason;
+  double noise_N = 0;
+  std::string noise_source;
+  double base_chi2_dof = 0;
+  ChangePoint change;
+  std::array<double, 2> gap_range_m{};
+  std::string regime, region;
+  FitResult trusted, base;              ///< base fit on the trusted part; base over the whole curve
+  std::vector<CandidateResult> ranking; ///< best first; skipped last
+  std::vector<std::string> notes;
+  double seconds = 0;
+};
+
+/// The default base keys of the case's form (lipid: area_dilatation_modulus, bending_modulus;
+/// polymer: youngs_modulus).
+std::vector<std::string> default_free_keys(const model::Case& c);
+
+/// Throws std::invalid_argument for bad input (as fit does); a failed base fit is a Diagnosis
+/// with status "failed".
+Diagnosis diagnose(const DeformationData& data, const model::Case& c, const DiagnoseOptions& o);
+
+/// The contract of issue 13 item 2.
+nlohmann::json diagnosis_json(const Diagnosis& d);
+/// The page a person reads: verdict first, the figure, the candidates.
+std::string diagnosis_markdown(const Diagnosis& d);
+/// delta_c_m, force_N, base_N, trusted_N, corrected_N (the top candidate), in_gap
+std::string diagnosis_csv(const Diagnosis& d);
+
+} // namespace afm::analysis
