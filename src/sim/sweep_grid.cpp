@@ -134,7 +134,14 @@ SweepGrid make_grid(std::vector<SweepAxis> axes, const model::Case& base) {
   std::vector<std::pair<std::string, std::string>> written; // input, axis key
   std::size_t n = 1;
   for (const SweepAxis& a : axes) {
-    if (!a.group && !key_applies(base, a.key)) get_key(base, a.key); // throws, saying why
+    if (a.values.empty()) throw std::invalid_argument("--vary " + a.key + ": no values");
+    try {
+      model::Case probe = base; // throws, saying why, when the axis does not apply to the case
+      if (a.group) set_group(probe, a.key, a.values.front());
+      else set_key(probe, a.key, a.values.front());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--vary " + a.key + "=" + a.range + ": " + e.what());
+    }
     for (const std::string& in : axis_inputs(base, a)) {
       const auto it = std::find_if(written.begin(), written.end(), [&](const auto& w) { return w.first == in; });
       if (it != written.end())
@@ -142,7 +149,6 @@ SweepGrid make_grid(std::vector<SweepAxis> axes, const model::Case& base) {
                                     "; vary each case input once");
       written.emplace_back(in, a.key);
     }
-    if (a.values.empty()) throw std::invalid_argument("--vary " + a.key + ": no values");
     if (n > kMaxSweepPoints / a.values.size())
       throw std::invalid_argument("sweep: more than " + std::to_string(kMaxSweepPoints) + " points");
     n *= a.values.size();
