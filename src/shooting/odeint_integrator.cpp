@@ -104,11 +104,11 @@ class OdeintIntegrator final : public SegmentIntegrator {
     states.resize(static_cast<Eigen::Index>(samples.size()), n);
     SegmentResult res;
     const double dir = s_b >= s_a ? 1.0 : -1.0;
-    double s = s_a;
+    double s = s_a, carry = 0.0;
     for (size_t j = 0; j <= samples.size(); ++j) {
       const double target = j < samples.size() ? samples[j] : s_b;
       if (dir * (target - s) > 0) {
-        if (!run(rhs, x, s, target, res)) return res;
+        if (!run(rhs, x, s, target, res, &carry)) return res;
         s = target;
       }
       if (j < samples.size())
@@ -128,11 +128,16 @@ class OdeintIntegrator final : public SegmentIntegrator {
   }
 
   /// Adaptive steps from s_a to s_b (exactly), at most max_steps accepted or rejected trials.
+  /// `carry` (observe passes, which stop at every sample): the step size to start with, and on
+  /// return the step the controller proposed last, so that a stop does not restart the step
+  /// size from 1e-3 (a restart at each of 24 samples per segment made observe 15x a residual).
   template <class Rhs>
-  bool run(Rhs& rhs, State& x, double s_a, double s_b, SegmentResult& res) {
+  bool run(Rhs& rhs, State& x, double s_a, double s_b, SegmentResult& res, double* carry = nullptr) {
     auto stepper = odeint::make_controlled(set_.rtol, set_.rtol, odeint::runge_kutta_fehlberg78<State>());
     const double dir = s_b >= s_a ? 1.0 : -1.0;
     double s = s_a, h = dir * std::min(1e-3, 0.1 * std::abs(s_b - s_a));
+    if (carry && *carry != 0.0) h = dir * std::abs(*carry);
+    double proposed = h;
     try {
       long trials = 0;
       while (dir * (s_b - s) > 1e-14 * std::max(1.0, std::abs(s_b))) {
@@ -142,9 +147,17 @@ class OdeintIntegrator final : public SegmentIntegrator {
           res.message = "odeint: more than " + std::to_string(set_.max_steps) + " steps in one segment";
           return false;
         }
-        if (dir * (s + h - s_b) > 0.0) h = s_b - s;
-        if (stepper.try_step(rhs, x, s, h) == odeint::success) ++res.steps;
+        const bool clipped = dir * (s + h - s_b) > 0.0;
+        const double unclipped = h;
+        if (clipped) h = s_b - s;
+        if (stepper.try_step(rhs, x, s, h) == odeint::success) {
+          ++res.steps;
+          proposed = clipped ? unclipped : h;
+        } else {
+          proposed = h;
+        }
       }
+      if (carry) *carry = proposed;
     } catch (const DomainExit& e) {
       res.status = e.status > 0 ? 1 : -1;
       res.s_fail = e.s;
