@@ -391,7 +391,7 @@ EstimateResult estimate(const DeformationData& data, const model::Case& c, const
     r.notes.push_back("cantilever and substrate are not the same flat wall: the laws are written for the symmetric "
                       "arrangement, Delta = Delta_C / 2 per pole is assumed all the same");
   if (s.b.sigma_source == "scatter")
-    r.notes.push_back("force noise from the points' scatter about their neighbours' chords: " + num(s.b.sigma) + " N");
+    r.notes.push_back("force noise from the points' own scatter (third differences): " + num(s.b.sigma) + " N");
   try {
     if (r.route == "reissner") route_reissner(s, r);
     else if (r.route == "reissner+buckling") route_reissner_buckling(s, r);
