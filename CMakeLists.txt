@@ -75,6 +75,12 @@ if(AFM_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 
+# The Python module (python/, docs/python.md), where pybind11 is found; never instrumented.
+option(AFM_PYTHON "Build the Python module afmshell where pybind11 is found" ON)
+if(AFM_PYTHON AND NOT AFM_SANITIZE AND NOT AFM_FUZZ AND EXISTS ${CMAKE_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
+
 if(AFM_FUZZ)
   add_subdirectory(fuzz)
 endif()
