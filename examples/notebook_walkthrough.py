@@ -28,7 +28,7 @@ parser.add_argument("--quick", action="store_true", help="fewer points (the test
 args = parser.parse_args()
 out = pathlib.Path(args.out)
 out.mkdir(parents=True, exist_ok=True)
-points = 15 if args.quick else 60
+points = 12 if args.quick else 60
 
 # 1. A case from its file, and one key changed by name (SI or a quantity string).
 case = afmshell.Case.from_file(str(ROOT / "cases" / "definity_fig7.toml"))
@@ -56,7 +56,7 @@ print("estimate:", est["route"], est["status"],
       {k: v["value"] for k, v in est.items() if isinstance(v, dict) and "value" in v})
 start = case.copy()
 start.set("bending_modulus", "9e-16 N*m")
-fit = afmshell.fit(str(data), start, free=["bending_modulus"], start="case", points=25 if args.quick else 40,
+fit = afmshell.fit(str(data), start, free=["bending_modulus"], start="case", points=15 if args.quick else 40,
                    integrator="odeint")
 kb = fit["bending_modulus"]
 print(f"fit: {fit['status']}, kb = {kb['value']:.4g} +- {kb['stderr'] or float('nan'):.2g} N m (true 5.8e-16), "

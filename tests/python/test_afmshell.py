@@ -166,8 +166,11 @@ def test_fit_recovers_the_bending_modulus_and_matches_the_cli(definity, tmp_path
     for k in ("r2", "rms_N", "aic", "bic", "iterations", "curves", "range_m"):
         assert py[k] == j[k], k
 
-    arrays = afmshell.fit((truth["delta_c_m"], truth["force_N"]), start, **kw)
-    assert arrays["bending_modulus"]["value"] == pytest.approx(5.8e-16, rel=1e-3)
+    # the same data as arrays: the estimators see what they read from the file (to its 10 digits)
+    from_file, from_arrays = afmshell.estimate(str(data), definity), afmshell.estimate(truth, definity)
+    assert from_file["status"] == from_arrays["status"] == "ok", from_file["reason"]
+    for key in ("area_dilatation_modulus", "bending_modulus"):
+        assert from_arrays[key]["value"] == pytest.approx(from_file[key]["value"], rel=1e-8), key
 
 
 def test_example_script_writes_its_figures(tmp_path):
