@@ -4,8 +4,6 @@
 #include "io/units.hpp"
 
 namespace afm::app {
-namespace {
-
 double parse_sensitivity(const std::string& text) {
   const std::string_view t = io::detail::trim(text);
   const std::pair<const char*, double> units[] = {{"nm/V", 1e-9}, {"um/V", 1e-6}, {"m/V", 1.0}};
@@ -18,7 +16,6 @@ double parse_sensitivity(const std::string& text) {
   throw std::invalid_argument("--sensitivity " + text + ": allowed: a number > 0 in m/V, or with nm/V, um/V, m/V");
 }
 
-} // namespace
 
 void add_data_options(CLI::App* sub, const std::shared_ptr<DataCli>& o) {
   sub->add_option("--spring-constant", o->spring_constant,

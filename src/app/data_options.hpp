@@ -14,6 +14,10 @@ struct DataCli {
   std::string contact_method = "auto";
 };
 
+/// --sensitivity: "50 nm/V", "0.05 um/V", "5e-8 m/V" or a bare number in m/V, > 0. Throws
+/// std::invalid_argument naming the option, the value and what is allowed.
+double parse_sensitivity(const std::string& text);
+
 /// Adds the options to `sub`, stored in `o`.
 void add_data_options(CLI::App* sub, const std::shared_ptr<DataCli>& o);
 

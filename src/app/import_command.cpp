@@ -7,6 +7,7 @@
 #include "analysis/contact_point.hpp"
 #include "analysis/deformation_data.hpp"
 #include "app/commands.hpp"
+#include "app/data_options.hpp"
 #include "io/case_file.hpp"
 #include "io/force_curve.hpp"
 #include "io/import_text.hpp"
@@ -23,18 +24,6 @@ struct ImportCli {
   std::string height = "auto";
   bool quiet = false;
 };
-
-double parse_sensitivity(const std::string& text) {
-  const std::string_view t = io::detail::trim(text);
-  const std::pair<const char*, double> units[] = {{"nm/V", 1e-9}, {"um/V", 1e-6}, {"m/V", 1.0}};
-  for (const auto& [sym, si] : units) {
-    const std::string_view s(sym);
-    if (t.size() > s.size() && t.ends_with(s))
-      if (auto v = io::detail::try_number(t.substr(0, t.size() - s.size())); v && *v > 0) return *v * si;
-  }
-  if (auto v = io::detail::try_number(t); v && *v > 0) return *v;
-  throw std::invalid_argument("--sensitivity " + text + ": allowed: a number > 0 in m/V, or with nm/V, um/V, m/V");
-}
 
 bool symmetric(const model::Case& c) {
   const auto& a = c.cantilever;
