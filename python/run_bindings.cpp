@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include "analysis/deformation_data.hpp"
+#include "analysis/diagnose.hpp"
 #include "analysis/estimate.hpp"
 #include "analysis/fit.hpp"
 #include "app/run_overrides.hpp"
@@ -260,6 +261,39 @@ py::dict fit(const py::object& data, const model::Case& c0, const py::object& fr
   return out;
 }
 
+std::vector<std::string> key_list_of(const py::object& v) {
+  std::vector<std::string> out;
+  if (v.is_none()) return out;
+  if (!py::isinstance<py::str>(v)) return v.cast<std::vector<std::string>>();
+  std::stringstream ss(v.cast<std::string>());
+  for (std::string k; std::getline(ss, k, ',');) out.push_back(k);
+  return out;
+}
+
+py::dict diagnose(const py::object& data, const model::Case& c0, const py::object& free, const py::object& noise,
+                  double trusted, const py::object& exclude, bool measurement_only, int points, int max_iterations,
+                  const py::object& solver, const py::object& integrator, const py::kwargs& kw) {
+  model::Case c = c0;
+  app::apply_overrides(c, overrides(py::none(), solver, integrator, py::none()));
+  const analysis::DeformationData d = deformation_data(data, c, kw);
+  analysis::DiagnoseOptions o;
+  o.free = key_list_of(free);
+  o.noise = quantity(noise, io::Dimension::Force, "--noise");
+  o.trusted_fraction = trusted;
+  o.exclude = key_list_of(exclude);
+  o.physical = !measurement_only;
+  o.curve_points = points;
+  o.max_iterations = max_iterations;
+  analysis::Diagnosis r;
+  {
+    py::gil_scoped_release unlocked;
+    r = analysis::diagnose(d, c, o);
+  }
+  nlohmann::json j = analysis::diagnosis_json(r);
+  j["case"] = c.source;
+  return to_python(j).cast<py::dict>();
+}
+
 } // namespace
 
 void bind_runs(py::module_& m) {
@@ -283,6 +317,11 @@ void bind_runs(py::module_& m) {
         py::arg("solver") = py::none(), py::arg("integrator") = py::none(), py::arg("tolerance") = py::none(),
         "The full-model fit (`afmshell fit`): fit.json's record as a dict, 'rows' (fit.csv's columns) and "
         "'case' (the fitted case).");
+  m.def("diagnose", &diagnose, py::arg("data"), py::arg("case"), py::arg("free") = py::none(),
+        py::arg("noise") = py::none(), py::arg("trusted") = 0.3, py::arg("exclude") = py::none(),
+        py::arg("measurement_only") = false, py::arg("points") = 40, py::arg("max_iterations") = 30,
+        py::arg("solver") = py::none(), py::arg("integrator") = py::none(),
+        "Where and why the simulation departs from the data (`afmshell diagnose`): diagnosis.json's record.");
 }
 
 } // namespace afm::python

@@ -12,10 +12,10 @@ SolverError (a solve that failed), each with the command line's message.
 import math as _math
 import numbers as _numbers
 
-from ._afmshell import (Case, CaseError, DataError, SolverError, case_keys, curve, estimate, fit,
-                        import_file)
+from ._afmshell import (Case, CaseError, DataError, SolverError, case_keys, curve, diagnose, estimate,
+                        fit, import_file)
 
-__all__ = ["Case", "CaseError", "DataError", "SolverError", "case_keys", "curve", "estimate", "fit",
+__all__ = ["Case", "CaseError", "DataError", "SolverError", "case_keys", "curve", "diagnose", "estimate", "fit",
            "import_file", "to_toml", "to_pandas"]
 
 
