@@ -166,6 +166,7 @@ int run_curve(CurveOptions o) {
       std::fprintf(stderr, "afmshell curve: %s; curve.csv is written without the dF_d columns\n", e.what());
     }
   }
+  for (auto& col : io::measured_extra_columns(m, curve, c.effects.measurement)) extra.push_back(std::move(col));
   watchdog->beat();
   std::vector<double> snaps_hat;
   for (double d : c.run.snapshots) snaps_hat.push_back(d / L);

@@ -252,7 +252,7 @@ private:
 // ---------------------------------------------------------------------------------------
 // The document: which sections exist
 
-const Keys kSections{"case", "shell", "fluid", "cantilever", "substrate", "run"};
+const Keys kSections{"case", "shell", "fluid", "cantilever", "substrate", "run", "effects"};
 
 /// Rejects top-level entries that are not one of kSections, or not tables.
 void check_sections(const toml::table& doc, const std::string& source) {
@@ -576,6 +576,50 @@ RunSpec read_run(const Section& s) {
 }
 
 // ---------------------------------------------------------------------------------------
+// [effects] (docs/effects.md; every key absent = off = the base model exactly)
+
+const Keys kEffectsKeys{"cantilever_stiffness", "contact_offset", "force_offset", "force_tilt",
+                        "sensitivity_scale", "contact"};
+
+/// The measurement effects (model/measurement_effects.hpp): transforms of the solved curve.
+model::MeasurementEffects read_measurement(const Section& s, const ShellSpec& shell) {
+  model::MeasurementEffects e;
+  e.cantilever_stiffness = s.quantity("cantilever_stiffness", Dimension::Tension);
+  if (e.cantilever_stiffness)
+    s.check("cantilever_stiffness", *e.cantilever_stiffness > 0,
+            "must be > 0 (the cantilever's spring constant k_c; leave the key out for a deflection "
+            "already removed from the displacement)");
+  e.contact_offset = s.quantity("contact_offset", Dimension::Length).value_or(0.0);
+  s.check("contact_offset", std::abs(e.contact_offset) < 2.0 * shell.radius,
+          "must be smaller in magnitude than the shell's diameter 2 radius = " + shortest(2.0 * shell.radius) +
+              " m (a shift of the contact point, either sign)");
+  e.force_offset = s.quantity("force_offset", Dimension::Force).value_or(0.0);
+  e.force_tilt = s.quantity("force_tilt", Dimension::Tension).value_or(0.0);
+  e.sensitivity_scale = s.quantity("sensitivity_scale", Dimension::Dimensionless).value_or(1.0);
+  s.check("sensitivity_scale", e.sensitivity_scale > 0,
+          "must be > 0 (the ratio of the force reported to the true force; 1 = off)");
+  return e;
+}
+
+/// `contact`: the frictionless contact of the base model is the only one the static solvers
+/// carry; no-slip needs the history of where each point touched (docs/effects.md).
+void read_contact(const Section& s) {
+  const std::string_view contact =
+      s.choice<std::string_view>("contact", {{"frictionless", "frictionless"}, {"no-slip", "no-slip"}}, "frictionless");
+  s.check("contact", contact == "frictionless",
+          "is not in the effect library: in the no-slip limit a material point keeps the radius at which it "
+          "touched, which depends on the loading history, and the static solvers carry no history "
+          "(docs/effects.md); the model's contact is \"frictionless\"");
+}
+
+model::EffectsSpec read_effects(const Section& s, const Case& c) {
+  model::EffectsSpec e;
+  read_contact(s);
+  e.measurement = read_measurement(s, c.shell);
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------
 
 /// Delta_C cannot reach the gap the walls leave at zero force, the diameter 2 R0, less the
 /// shell's own thickness when it has one (the wall would touch the substrate through it).
@@ -645,6 +689,7 @@ model::Case parse_case(std::string_view toml_text, const std::string& source_nam
   c.substrate = read_substrate(section(doc, "substrate", source_name, kWallKeys), c.cantilever);
   c.run = read_run(run);
   check_reach(run, c);
+  c.effects = read_effects(section(doc, "effects", source_name, kEffectsKeys), c);
   return c;
 }
 

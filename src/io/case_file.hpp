@@ -12,6 +12,9 @@
 //                                                   potential on a flat wall)
 //   [run]         max_deformation, max_force, points, solver, integrator, tolerance,
 //                 segments, snapshots
+//   [effects]     (optional; docs/effects.md, each key absent = off) cantilever_stiffness,
+//                 contact_offset, force_offset, force_tilt, sensitivity_scale; contact
+//                 ("frictionless" only)
 //
 // Quantities are numbers in SI or quoted strings with a unit, "2.1 um" (io/units.hpp).
 // Every key is checked: unknown sections and keys, wrong types, values out of range and

@@ -55,6 +55,15 @@ nlohmann::json wall_json(const model::WallSpec& w) {
           {"hamaker_J", w.hamaker}};
 }
 
+nlohmann::json effects_json(const model::EffectsSpec& e) {
+  const auto& me = e.measurement;
+  return {{"cantilever_stiffness_N_per_m", opt(me.cantilever_stiffness)},
+          {"contact_offset_m", me.contact_offset},
+          {"force_offset_N", me.force_offset},
+          {"force_tilt_N_per_m", me.force_tilt},
+          {"sensitivity_scale", me.sensitivity_scale}};
+}
+
 void check_finite(const std::vector<double>& row, const std::string& what) {
   for (double v : row)
     if (!std::isfinite(v)) throw std::runtime_error("refusing to write a non-finite value in " + what);
@@ -92,6 +101,23 @@ std::vector<double> curve_row(const model::Model& m, const path::CurvePoint& p) 
           o.pole_curvature / L, o.contact_radius * L, o.pole_gap * L, o.W_stretch * s.energy(),
           o.W_bend * s.energy(), o.W_int * s.energy(), o.W_gas * s.energy(), o.W_surface * s.energy(),
           o.ring_contact ? 1.0 : 0.0};
+}
+
+const std::vector<std::string>& measured_columns() {
+  static const std::vector<std::string> cols = {"delta_measured_m", "force_measured_N"};
+  return cols;
+}
+
+std::vector<ExtraColumn> measured_extra_columns(const model::Model& m, const path::ForceCurve& c,
+                                                const model::MeasurementEffects& me) {
+  if (!me.any()) return {};
+  std::vector<ExtraColumn> out{{measured_columns()[0], {}}, {measured_columns()[1], {}}};
+  for (const auto& p : c.points) {
+    const model::MeasuredPoint q = model::measure(me, p.delta_c * m.scales.length, p.obs.force * m.scales.force());
+    out[0].values.push_back(q.delta);
+    out[1].values.push_back(q.force);
+  }
+  return out;
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
@@ -179,6 +205,7 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
        {{"kind", cs.fluid.kind == model::FluidKind::Gas ? "gas" : "liquid"},
         {"polytropic_exponent", cs.fluid.polytropic_exponent},
         {"ambient_pressure_Pa", cs.fluid.ambient_pressure}}},
+      {"effects", effects_json(cs.effects)},
       {"cantilever", wall_json(cs.cantilever)},
       {"substrate", wall_json(cs.substrate)},
       {"run",

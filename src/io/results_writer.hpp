@@ -35,6 +35,10 @@ struct ExtraColumn {
 /// curve.csv: curve_columns() and then `extra` in order (e.g. dF_d<KEY> of --derivatives).
 void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c,
                      const std::vector<ExtraColumn>& extra = {});
+/// measured_columns() of the curve's points, measure(me, Delta_C, F) in SI; none when no
+/// measurement effect is on (me.any() false).
+std::vector<ExtraColumn> measured_extra_columns(const model::Model& m, const path::ForceCurve& c,
+                                                const model::MeasurementEffects& me);
 void write_profile_csv(const std::string& path, const model::Model& m, const path::Profile& p);
 nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path::ForceCurve& c,
                         const RunInfo& info);

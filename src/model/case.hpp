@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "model/measurement_effects.hpp"
+
 namespace afm::model {
 
 enum class LawKind { NeoHookean, MooneyRivlin, Skalak, Hookean };
@@ -60,6 +62,16 @@ struct RunSpec {
   std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (the reader puts 4 evenly spaced ones when the key is absent; empty: none)
 };
 
+/// [effects]: what the base model leaves out, each key absent = off = the base model exactly
+/// (docs/effects.md; the table of effects the diagnosis enumerates is model/effects.hpp).
+struct EffectsSpec {
+  std::optional<double> yield_stress; ///< sigma_y [Pa] (polymer form): m_p = sigma_y h^2 / 4
+  std::optional<double> yield_moment; ///< m_p [N], the fully plastic bending moment per unit length
+  double prestretch = 1.0;            ///< radius / stress-free radius (>= 1; 1: stress-free)
+  double drainage_compliance = 0.0;   ///< c [m^3/Pa], liquid only: V = V0 - c (P_G - P0)
+  MeasurementEffects measurement;     ///< transforms of the curve into what the instrument reports
+};
+
 struct Case {
   std::string name;   ///< from the file name or [case] name
   std::string source; ///< path of the case file, for messages
@@ -68,6 +80,7 @@ struct Case {
   WallSpec cantilever;
   WallSpec substrate;
   RunSpec run;
+  EffectsSpec effects;
 };
 
 } // namespace afm::model

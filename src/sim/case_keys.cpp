@@ -19,7 +19,7 @@ struct Target {
 };
 
 std::string strip_section(std::string_view name) {
-  for (std::string_view p : {"shell.", "fluid."})
+  for (std::string_view p : {"shell.", "fluid.", "effects."})
     if (name.starts_with(p)) return std::string(name.substr(p.size()));
   return std::string(name);
 }
@@ -67,8 +67,28 @@ double* wall_field(WallSpec& w, const std::string& leaf) {
   return nullptr;
 }
 
+/// The field an [effects] key names (model/effects.hpp), nullptr with `why` set when it does not
+/// apply; `create` switches an effect whose off state is the key's absence on (set_key).
+double* effect_field(Case& c, const std::string& n, std::string* why, bool create) {
+  auto& me = c.effects.measurement;
+  auto absent = [&](std::optional<double>& v, const char* off) -> double* {
+    if (v) return &*v;
+    if (create) return &v.emplace(0.0);
+    *why = std::string("the effect is off ([effects] ") + n + " absent: " + off + ")";
+    return nullptr;
+  };
+  if (n == "cantilever_stiffness") return absent(me.cantilever_stiffness, "the deflection removed");
+  if (n == "contact_offset") return &me.contact_offset;
+  if (n == "force_offset") return &me.force_offset;
+  if (n == "force_tilt") return &me.force_tilt;
+  if (n == "sensitivity_scale") return &me.sensitivity_scale;
+  return nullptr;
+}
+
 /// The field a non-wall key names, or nullptr with `why` set when the case's form lacks it.
-double* shell_field(Case& c, const std::string& n, std::string* why) {
+double* shell_field(Case& c, const std::string& n, std::string* why, bool create) {
+  if (double* f = effect_field(c, n, why, create)) return f;
+  if (!why->empty()) return nullptr;
   auto& s = c.shell;
   auto opt = [&](std::optional<double>& v, const char* form) -> double* {
     if (v) return &*v;
@@ -102,10 +122,10 @@ double* shell_field(Case& c, const std::string& n, std::string* why) {
   return nullptr;
 }
 
-std::vector<double*> fields(Case& c, const Target& t, std::string* why) {
+std::vector<double*> fields(Case& c, const Target& t, std::string* why, bool create = false) {
   std::vector<double*> out;
   if (t.wall == Wall::None) {
-    if (double* f = shell_field(c, t.leaf, why)) out.push_back(f);
+    if (double* f = shell_field(c, t.leaf, why, create)) out.push_back(f);
     return out;
   }
   auto add = [&](WallSpec& w, const char* section) {
@@ -149,6 +169,12 @@ const std::vector<CaseKey>& case_keys() {
       {"delta_a", D::Length, Sign::Positive, "range deltaA of eqn (1) (both walls, or cantilever./substrate.)"},
       {"hamaker", D::Energy, Sign::Negative, "Hamaker constant A of eqn (2), < 0 (both walls, or one)"},
       {"tip_radius", D::Length, Sign::Positive, "tip radius Rc (cantilever.tip_radius)"},
+      // [effects] (model/effects.hpp): absent = off
+      {"cantilever_stiffness", D::Tension, Sign::Positive, "cantilever spring constant k_c left in the displacement"},
+      {"contact_offset", D::Length, Sign::Any, "contact-point offset d0 of the displacement"},
+      {"force_offset", D::Force, Sign::Any, "force baseline offset a"},
+      {"force_tilt", D::Tension, Sign::Any, "force baseline slope b (per measured displacement)"},
+      {"sensitivity_scale", D::Dimensionless, Sign::Positive, "deflection-sensitivity scale s of the force"},
   };
   return keys;
 }
@@ -184,7 +210,8 @@ double get_key(const Case& c, std::string_view name) {
 void set_key(Case& c, std::string_view name, double value) {
   const Target t = resolve(name);
   std::string why;
-  const auto f = fields(c, t, &why);
+  Case trial = c; // an absent effect key is created only once the value passes its rule
+  const auto f = fields(trial, t, &why, true);
   if (f.empty()) throw std::invalid_argument("key " + display(t) + " does not apply to case " + c.name + ": " + why);
   const auto bad = [&](const char* rule) {
     char buf[64];
@@ -197,8 +224,11 @@ void set_key(Case& c, std::string_view name, double value) {
   case Sign::NonNegative: if (!(value >= 0)) bad("must be >= 0"); break;
   case Sign::Negative: if (!(value < 0)) bad("must be < 0 (repulsive, eqn 2)"); break;
   case Sign::PoissonRange: if (!(value > -1 && value <= 0.5)) bad("must be in (-1, 0.5]"); break;
+  case Sign::Any: break;
+  case Sign::AtLeastOne: if (!(value >= 1)) bad("must be >= 1"); break;
   }
   for (double* p : f) *p = value;
+  c = std::move(trial);
 }
 
 } // namespace afm::sim

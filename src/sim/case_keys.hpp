@@ -5,7 +5,10 @@
 // Names are the case file's: `radius`, `youngs_modulus`, ... ([shell]), `polytropic_exponent`,
 // `ambient_pressure` ([fluid]), `cantilever.w0`, `substrate.delta_a`, ... (one wall), or a wall
 // key without its section (`w0`, `delta_a`, `hamaker`) for both walls at once. A section
-// prefix is accepted everywhere (`shell.radius`, `fluid.ambient_pressure`).
+// prefix is accepted everywhere (`shell.radius`, `fluid.ambient_pressure`). The [effects] keys
+// (model/effects.hpp) are read as their off value when off, except those whose off state is
+// their absence (cantilever_stiffness, yield_stress, yield_moment): these do not apply until
+// set_key switches them on.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,7 +19,7 @@
 namespace afm::sim {
 
 /// The case file's rule for the key's value.
-enum class Sign { Positive, NonNegative, Negative, PoissonRange };
+enum class Sign { Positive, NonNegative, Negative, PoissonRange, Any, AtLeastOne };
 
 struct CaseKey {
   std::string name;       ///< canonical: "youngs_modulus", "cantilever.w0", "w0"
