@@ -90,6 +90,27 @@ TEST(Sweep, AnInterruptedSweepResumesWithoutRecomputing) {
   EXPECT_FALSE(fs::exists(sim::point_dir(s, 2)));
 }
 
+TEST(Sweep, ShardsThenTheLastOneGiveTheSerialTable) {
+  const std::string dir = testcases::scratch_dir("sweep_shards");
+  const std::vector<std::string> vary{"PA_hat=0.5,0.8,1.1"};
+  run(tiny_sweep(dir + "/serial", vary, 1));
+  auto s = tiny_sweep(dir + "/sharded", vary, 1);
+  s.shards = 2;
+  s.shard = 1;
+  sim::prepare_sweep_dir(s, false, false);
+  const sim::SweepResult first = sim::run_sweep(s);
+  EXPECT_FALSE(first.all_recorded);
+  EXPECT_TRUE(first.points[0].status.empty());
+  EXPECT_EQ(first.points[1].status, "complete");
+  s.shard = 0;
+  sim::prepare_sweep_dir(s, false, false);
+  const sim::SweepResult last = sim::run_sweep(s);
+  ASSERT_TRUE(last.all_recorded);
+  EXPECT_EQ(last.resumed, 1u);
+  sim::write_sweep(s, last);
+  EXPECT_EQ(testcases::slurp(dir + "/sharded/sweep.csv"), testcases::slurp(dir + "/serial/sweep.csv"));
+}
+
 TEST(Sweep, AFailedPointIsARowWithItsReason) {
   const std::string dir = testcases::scratch_dir("sweep_failed") + "/out";
   auto s = tiny_sweep(dir, {"W0_hat=0,5.2e-4"}, 2); // w0 = 0: make_model refuses the point

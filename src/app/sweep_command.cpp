@@ -3,11 +3,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/run_overrides.hpp"
@@ -23,7 +25,7 @@ namespace afm::app {
 namespace {
 
 struct SweepOptions {
-  std::string case_path, out_dir, at, max_deformation;
+  std::string case_path, out_dir, at, max_deformation, shard;
   std::vector<std::string> vary;
   RunOverrides run;
   int threads = 0;
@@ -41,6 +43,26 @@ std::vector<double> parse_at(const std::string& text) {
     out.push_back(io::parse_quantity(item, io::Dimension::Length, "--at"));
   }
   return out;
+}
+
+/// --shard i/n, or Slurm's array task (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of
+/// SLURM_ARRAY_TASK_COUNT) when the option is absent and those are set; else 0/1.
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
+  std::string t = text, where = "--shard " + text;
+  if (t.empty()) {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+    if (!id || !count) return {0, 1};
+    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+    t = std::to_string(std::stoll(id) - (min ? std::stoll(min) : 0)) + "/" + count;
+    where = "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT " + t;
+  }
+  std::size_t i = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(t.c_str(), "%zu/%zu%c", &i, &n, &tail) != 2 || n < 1 || i >= n || t[0] == '-')
+    throw std::invalid_argument(where + ": expected i/n with 0 <= i < n (shard i of n computes the points with "
+                                        "index % n == i)");
+  return {i, n};
 }
 
 /// The case file's text and every override: what makes two runs' base cases the same.
@@ -92,6 +114,7 @@ int run_sweep_command(const SweepOptions& o) {
   s.point_timeout_s = o.point_timeout;
   s.case_identity = case_identity(o);
   s.dir = o.out_dir.empty() ? "out/" + s.base.name + "-sweep" : o.out_dir;
+  std::tie(s.shard, s.shards) = parse_shard(o.shard);
 
   if (!o.quiet) {
     std::printf("afmshell sweep: %s, %zu points (%s, grid order: first axis slowest), max_deformation %.4g nm, "
@@ -100,6 +123,7 @@ int run_sweep_command(const SweepOptions& o) {
                 s.base.run.points, s.base.run.integrator.c_str());
     for (const auto& a : s.grid.axes)
       if (a.group) std::printf("  %s\n", sim::group_statement(s.base, a.key).c_str());
+    if (s.shards > 1) std::printf("  shard %zu of %zu: the points with index %% %zu == %zu\n", s.shard, s.shards, s.shards, s.shard);
   }
   sim::prepare_sweep_dir(s, o.resume, o.fresh);
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
@@ -113,11 +137,19 @@ int run_sweep_command(const SweepOptions& o) {
     if (tty) draw_progress(p), drawn = true;
   });
   if (drawn) std::fprintf(stderr, "\n");
+  std::size_t complete = 0, stopped = 0, failed = 0, missing = 0;
+  for (const auto& r : result.points)
+    (r.status.empty() ? missing : r.status == "complete" ? complete : r.status == "stopped" ? stopped : failed)++;
+  if (!result.all_recorded) {
+    if (!o.quiet)
+      std::printf("  shard %zu/%zu done: %zu complete, %zu stopped early, %zu failed, %zu points of other shards not "
+                  "recorded yet; the shard that finishes last writes %s/sweep.csv (or run the command again without "
+                  "--shard)\n",
+                  s.shard, s.shards, complete, stopped, failed, missing, s.dir.c_str());
+    return stopped + failed == 0 ? 0 : 3;
+  }
   sim::write_sweep(s, result);
 
-  std::size_t complete = 0, stopped = 0, failed = 0;
-  for (const auto& r : result.points)
-    (r.status == "complete" ? complete : r.status == "stopped" ? stopped : failed)++;
   if (!o.quiet) {
     const std::size_t computed = result.points.size() - result.resumed;
     std::printf("  %zu complete, %zu stopped early, %zu failed; %zu computed in %.1f s on %d thread%s (%.2f points/s), "
@@ -166,6 +198,10 @@ void add_sweep_command(CLI::App& app) {
                   "seconds after which a point still solving fails (checked between solves; 0 = none, the default, "
                   "which keeps the table independent of the machine's load)")
       ->check(CLI::Range(0.0, 1e7));
+  sub->add_option("--shard", o->shard,
+                  "i/n: compute only the points with index % n == i, into the shared DIR (Slurm job arrays: "
+                  "defaults to SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN / SLURM_ARRAY_TASK_COUNT when set); the "
+                  "shard that finishes last, or a run without --shard, writes sweep.csv from the records");
   sub->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   sub->add_flag("--verbose,-v", o->verbose, "one line per computed point on stderr");
   sub->callback([o]() {

@@ -35,6 +35,9 @@ struct SweepSpec {
   int threads = 0;           ///< 0: std::thread::hardware_concurrency()
   double point_timeout_s = 0; ///< > 0: a point still solving after this long fails (checked between solves)
   std::string dir;
+  /// This process computes the points with index % shards == shard (a Slurm array task, or
+  /// one machine of several sharing DIR); the others are read when recorded.
+  std::size_t shard = 0, shards = 1;
 };
 
 struct PointRecord {
@@ -50,7 +53,7 @@ struct PointRecord {
 };
 
 struct SweepProgress {
-  std::size_t total = 0;      ///< points in the grid
+  std::size_t total = 0;      ///< points this run handles: those recorded and its shard's others
   std::size_t finished = 0;   ///< recorded so far, resumed ones included
   std::size_t resumed = 0;
   std::size_t to_compute = 0; ///< points this run computes
@@ -59,7 +62,8 @@ struct SweepProgress {
 };
 
 struct SweepResult {
-  std::vector<PointRecord> points; ///< grid order
+  std::vector<PointRecord> points; ///< grid order; a point of another shard not yet recorded has status ""
+  bool all_recorded = true;        ///< every point has a record (the table can be written)
   int threads = 0;
   double seconds = 0;
   std::size_t resumed = 0;
@@ -81,8 +85,9 @@ void prepare_sweep_dir(const SweepSpec& s, bool resume, bool fresh);
 /// The record of point `index` in DIR when it is complete and carries the point's identity.
 std::optional<PointRecord> read_point(const SweepSpec& s, std::size_t index);
 
-/// Runs every point without a record; `on_point` is called (serialised, from the worker
-/// threads) after each point is recorded, and once per resumed point before any is computed.
+/// Runs every point of the shard without a record; `on_point` is called (serialised, from the
+/// worker threads) after each point is recorded, and once per resumed point before any is
+/// computed. At the end the other shards' points are read again (they may have finished).
 /// A point that throws is recorded as failed with the message. Throws only when a record
 /// cannot be written (std::runtime_error).
 SweepResult run_sweep(const SweepSpec& s,

@@ -108,14 +108,14 @@ SweepResult run_sweep(const SweepSpec& s, const std::function<void(const SweepPr
   std::vector<bool> have(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     if (auto r = read_point(s, i)) out.points[i] = std::move(*r), have[i] = true, ++out.resumed;
-    else todo.push_back(i);
+    else if (i % s.shards == s.shard) todo.push_back(i);
   }
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   out.threads = static_cast<int>(std::min<std::size_t>(s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw,
                                                        std::max<std::size_t>(todo.size(), 1)));
 
   std::mutex mutex;
-  SweepProgress progress{n, 0, out.resumed, todo.size(), 0, 0};
+  SweepProgress progress{out.resumed + todo.size(), 0, out.resumed, todo.size(), 0, 0};
   const auto report = [&](const PointRecord& r) { // under `mutex`
     ++progress.finished;
     if (r.status != "complete") ++progress.not_complete;
@@ -149,6 +149,11 @@ SweepResult run_sweep(const SweepSpec& s, const std::function<void(const SweepPr
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out.points[i].status.empty()) continue;
+    if (auto r = read_point(s, i)) out.points[i] = std::move(*r), ++out.resumed;
+    else out.points[i].index = i, out.points[i].values = s.grid.values(i), out.all_recorded = false;
+  }
   out.seconds = since(t0);
   return out;
 }
