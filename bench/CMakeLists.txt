@@ -9,3 +9,8 @@ target_compile_definitions(bench_curve PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DI
 add_executable(bench_membrane_laws bench_membrane_laws.cpp)
 target_link_libraries(bench_membrane_laws PRIVATE afm_core)
 target_compile_definitions(bench_membrane_laws PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The full-model fit (issue 11 item 4): a two-parameter fit of a 100-point lipid curve.
+add_executable(bench_fit bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE afm_core)
+target_compile_definitions(bench_fit PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,16 +6,23 @@
 // errors, and the standard errors of these settings are 1-2 % (docs/fitting.md).
 // Also: the forward-difference Jacobian against a central difference and against the curve's
 // implicit-function derivatives (--jacobian ift), once.
-// Takes 35 s CPU on the 2-core machine (lipid 15 s, polymer 12 s, derivatives 8 s); 100 s wall
-// when the machine was shared (load 10).
+// Also: `afmshell fit` end to end (the estimators' start, fit.json's contract, fit.csv, fit.png).
+// Takes 37 s CPU on the 2-core machine, 50-75 s wall (lipid 19 s, polymer 22 s, derivatives 9 s,
+// command 26 s wall with another job running).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "analysis/fit.hpp"
 #include "problems/cases.hpp"
+#include "problems/cli.hpp"
 #include "sim/case_keys.hpp"
 
 namespace afm {
@@ -116,6 +123,45 @@ TEST(FitRoundTrip, ForwardDifferencesAgreeWithCentralAndImplicitDerivatives) {
     EXPECT_NEAR(fwd[0][i], ctr[0][i], 1e-3 * scale) << "Delta_C = " << t[i];
     EXPECT_NEAR(ift[0][i], ctr[0][i], 1e-3 * scale) << "Delta_C = " << t[i];
   }
+}
+
+TEST(FitRoundTrip, CommandWritesTheContract) {
+  // afmshell fit end to end on a two-column file: the estimators' start, fit.json's contract,
+  // fit.csv, fit.png, exit 0.
+  const std::string dir = testcases::scratch_dir("fit_command");
+  model::Case truth = testcases::repo_case("definity_fig7");
+  truth.run.integrator = "odeint";
+  const auto data = fem_data(truth, 200e-9, 80, 0.01, 3);
+  {
+    std::ofstream f(dir + "/data.csv");
+    f << "delta_c_nm,force_nN\n";
+    for (std::size_t i = 0; i < data.delta_c.size(); ++i) f << data.delta_c[i] * 1e9 << "," << data.force[i] * 1e9 << "\n";
+  }
+  std::string out;
+  const int rc = testcases::run_afmshell("fit " + dir + "/data.csv --case " + std::string(AFM_SOURCE_DIR) +
+                                             "/cases/definity_fig7.toml --free area_dilatation_modulus,bending_modulus "
+                                             "--integrator odeint --points 30 --range 0:180nm --out " + dir + "/fit",
+                                         dir, out);
+  ASSERT_EQ(rc, 0) << out;
+  const auto j = nlohmann::json::parse(testcases::slurp(dir + "/fit/fit.json"));
+  for (const char* k : {"area_dilatation_modulus", "bending_modulus", "contact_offset_m"}) {
+    EXPECT_TRUE(j[k]["value"].is_number()) << k;
+    EXPECT_TRUE(j[k]["stderr"].is_number()) << k;
+  }
+  for (const char* k : {"free", "range_m", "r2", "aic", "bic", "rms_N", "noise_N", "correlation", "start", "iterations",
+                        "curves", "status", "reason", "profile", "spring_constant"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_EQ(j["start"]["source"], "estimate") << j["start"].dump();
+  EXPECT_LE(j["range_m"][1].get<double>(), 180e-9 * (1 + 1e-12));
+  EXPECT_EQ(j["correlation"]["names"].size(), 3u);
+  EXPECT_EQ(j["profile"]["points"].size(), 4u);
+  EXPECT_NEAR(j["area_dilatation_modulus"]["value"].get<double>() / 0.19, 1.0,
+              4 * j["area_dilatation_modulus"]["stderr"].get<double>() / 0.19);
+  const std::string csv = testcases::slurp(dir + "/fit/fit.csv");
+  EXPECT_EQ(csv.rfind("delta_c_m,force_N,model_N,residual_N,fitted\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 81);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/fit/fit.png")) << out;
 }
 
 } // namespace

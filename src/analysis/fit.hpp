@@ -46,7 +46,8 @@ DerivativeFn finite_difference_derivatives(CurveFn simulate, double step = 1e-4,
 
 /// The curve's own derivatives by the implicit-function theorem (sim::SimulateOptions::
 /// derivatives, issue 9 item 7): a source whose curves carry dF/dkey for `keys`, interpolated
-/// at the fit's points. Points before the zero-force point (the approach) are not covered.
+/// at the fit's points. Points before the zero-force point (the approach) are not covered:
+/// their derivatives are taken as 0, the value at Delta_C = 0.
 CurveSource implicit_derivative_source(const std::vector<std::string>& keys);
 
 /// How a free key is held internally.

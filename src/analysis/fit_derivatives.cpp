@@ -97,6 +97,9 @@ CurveSource implicit_derivative_source(const std::vector<std::string>& keys) {
     for (std::size_t k = 0; k < keys.size(); ++k) {
       column.force_N = curve.dforce[k];
       for (std::size_t i = 0; i < t.size(); ++i) {
+        // Before the zero-force point (the approach, or below the curve): not covered; there
+        // F is the adhesion's, small, and at Delta_C = 0 itself dF/dp = 0 (F = 0 for every p).
+        if (!column.delta_c_m.empty() && t[i] < column.delta_c_m.front()) continue;
         const auto d = column.force_at(t[i]);
         if (!d) {
           why = "Delta_C = " + std::to_string(t[i]) + " m lies outside the contact branch the derivatives cover";
