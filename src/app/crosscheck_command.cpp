@@ -33,17 +33,6 @@ struct CrosscheckOptions {
   double derivative_tolerance = 1e-2;
 };
 
-std::vector<std::string> split_keys(const std::string& list) {
-  std::vector<std::string> keys;
-  std::size_t a = 0;
-  while (!list.empty() && a <= list.size()) {
-    const std::size_t b = std::min(list.find(',', a), list.size());
-    keys.push_back(list.substr(a, b - a));
-    a = b + 1;
-  }
-  return keys;
-}
-
 /// A solver outcome (no contact, nothing to compare): exit code 3, not bad input.
 struct Stopped : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -118,14 +107,9 @@ int run_crosscheck(CrosscheckOptions o) {
   if (o.out_dir.empty()) o.out_dir = "out/" + c.name + "/crosscheck";
   std::optional<analysis::SampledCurve> external;
   if (!o.against.empty()) external = analysis::read_force_csv(o.against); // fail before tracing
-  const std::vector<std::string> dkeys = split_keys(o.derivatives);
+  const std::vector<std::string> dkeys = sim::parse_key_list(o.derivatives, c, "--derivatives");
   if (!dkeys.empty() && external) throw std::invalid_argument("--derivatives compares the shooting solver with the FEM; it cannot be used with --against");
   for (const auto& k : dkeys) {
-    try {
-      (void)sim::get_key(c, k);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--derivatives: " + std::string(e.what()));
-    }
     if (sim::derivatives_need_pole_to_pole(c, {k}))
       throw std::invalid_argument("--derivatives " + k + ": a one-wall key on this symmetric case needs the pole-to-pole "
                                   "shooting solver, which crosscheck does not trace; use w0, delta_a or hamaker (both walls)");

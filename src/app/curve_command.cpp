@@ -42,26 +42,6 @@ struct CurveOptions {
   std::string derivatives; ///< KEY[,KEY...]: dF_d<KEY> columns
 };
 
-std::vector<std::string> derivative_keys(const std::string& list, const model::Case& c) {
-  std::vector<std::string> keys;
-  std::size_t a = 0;
-  while (a <= list.size() && !list.empty()) {
-    const std::size_t b = std::min(list.find(',', a), list.size());
-    const std::string k = list.substr(a, b - a);
-    if (k.empty()) throw std::invalid_argument("--derivatives " + list + ": an empty key; allowed: KEY[,KEY...] of " + sim::key_list());
-    try {
-      (void)sim::get_key(c, k);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--derivatives: " + std::string(e.what()));
-    }
-    for (const auto& seen : keys)
-      if (seen == k) throw std::invalid_argument("--derivatives " + list + ": " + k + " is given twice");
-    keys.push_back(k);
-    a = b + 1;
-  }
-  return keys;
-}
-
 const std::vector<std::string> kOwned{"curve.csv", "asymptotes.csv", "metadata.json", "shapes", "curve.png",
                                       "shapes.png"};
 
@@ -112,7 +92,7 @@ int run_curve(CurveOptions o) {
   model::Case c = io::read_case(o.case_path);
   apply_overrides(c, o.run);
   const model::Model m = model::make_model(c);
-  const std::vector<std::string> dkeys = derivative_keys(o.derivatives, c);
+  const std::vector<std::string> dkeys = sim::parse_key_list(o.derivatives, c, "--derivatives");
   nlohmann::json settings;
   auto solver = sim::make_solver(m, c, settings, sim::derivatives_need_pole_to_pole(c, dkeys));
   const std::string mesh_note =
@@ -126,13 +106,7 @@ int run_curve(CurveOptions o) {
   std::filesystem::create_directories(folder.path("shapes"));
 
   const double L = m.scales.length, Fs = m.scales.force();
-  path::PathSettings ps;
-  ps.max_deformation = c.run.max_deformation / L;
-  if (c.run.max_force) ps.max_force = *c.run.max_force / Fs;
-  ps.points = c.run.points;
-  ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
-                                                                             : path::Continuation::Natural;
-  ps.solver_for = sim::homotopy_solvers(c);
+  path::PathSettings ps = sim::path_settings(c, m);
   auto watchdog = std::make_unique<Watchdog>(o.solve_timeout, [&] {
     std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve finished within %g s (--solve-timeout); "
                          "nothing written to %s\n", o.solve_timeout, folder.dir().c_str());

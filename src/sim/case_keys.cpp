@@ -1,5 +1,6 @@
 #include "sim/case_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -152,6 +153,18 @@ std::string display(const Target& t) {
 
 } // namespace
 
+const char* broken_rule(Sign sign, double value) {
+  switch (sign) {
+  case Sign::Positive: return value > 0 ? nullptr : "must be > 0";
+  case Sign::NonNegative: return value >= 0 ? nullptr : "must be >= 0";
+  case Sign::Negative: return value < 0 ? nullptr : "must be < 0 (repulsive, eqn 2)";
+  case Sign::PoissonRange: return value > -1 && value <= 0.5 ? nullptr : "must be in (-1, 0.5]";
+  case Sign::Any: return nullptr;
+  case Sign::AtLeastOne: return value >= 1 ? nullptr : "must be >= 1";
+  }
+  return nullptr;
+}
+
 const std::vector<CaseKey>& case_keys() {
   static const std::vector<CaseKey> keys{
       {"radius", D::Length, Sign::Positive, "shell radius R0"},
@@ -189,6 +202,26 @@ std::string key_list() {
   return s;
 }
 
+std::vector<std::string> parse_key_list(const std::string& list, const Case& c, const std::string& option) {
+  std::vector<std::string> keys;
+  std::size_t a = 0;
+  while (a <= list.size() && !list.empty()) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    const std::string k = list.substr(a, b - a);
+    if (k.empty()) throw std::invalid_argument(option + " " + list + ": an empty key; allowed: KEY[,KEY...] of " + key_list());
+    try {
+      (void)get_key(c, k);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(option + ": " + std::string(e.what()));
+    }
+    for (const auto& seen : keys)
+      if (seen == k) throw std::invalid_argument(option + " " + list + ": " + k + " is given twice");
+    keys.push_back(k);
+    a = b + 1;
+  }
+  return keys;
+}
+
 const CaseKey& find_key(std::string_view name) { return *resolve(name).key; }
 
 bool key_applies(const Case& c, std::string_view name) {
@@ -219,14 +252,7 @@ void set_key(Case& c, std::string_view name, double value) {
     throw std::invalid_argument("key " + display(t) + " = " + buf + ": " + rule);
   };
   if (!std::isfinite(value)) bad("must be finite");
-  switch (t.key->sign) {
-  case Sign::Positive: if (!(value > 0)) bad("must be > 0"); break;
-  case Sign::NonNegative: if (!(value >= 0)) bad("must be >= 0"); break;
-  case Sign::Negative: if (!(value < 0)) bad("must be < 0 (repulsive, eqn 2)"); break;
-  case Sign::PoissonRange: if (!(value > -1 && value <= 0.5)) bad("must be in (-1, 0.5]"); break;
-  case Sign::Any: break;
-  case Sign::AtLeastOne: if (!(value >= 1)) bad("must be >= 1"); break;
-  }
+  if (const char* rule = broken_rule(t.key->sign, value)) bad(rule);
   for (double* p : f) *p = value;
   c = std::move(trial);
 }

@@ -28,6 +28,10 @@ struct CaseKey {
   std::string meaning;    ///< for --help and error messages
 };
 
+/// The rule of `sign` that `value` breaks ("must be > 0"), or nullptr when it keeps it; the one
+/// check set_key applies (and the derivatives' choice of a one-sided difference).
+const char* broken_rule(Sign sign, double value);
+
 /// Every key get_key/set_key know, canonical names.
 const std::vector<CaseKey>& case_keys();
 
@@ -46,6 +50,11 @@ double get_key(const model::Case& c, std::string_view name);
 /// Sets the key (both walls for a both-walls key). Throws std::invalid_argument when the key
 /// does not apply, or the value is not finite or breaks the key's sign rule.
 void set_key(model::Case& c, std::string_view name, double value);
+
+/// KEY[,KEY...] as typed after `option` (--derivatives): each key checked with get_key on `c`.
+/// Throws std::invalid_argument `OPTION: ...` for an unknown or inapplicable key, an empty key
+/// or one given twice.
+std::vector<std::string> parse_key_list(const std::string& list, const model::Case& c, const std::string& option);
 
 /// "youngs_modulus, thickness, ..." for messages.
 std::string key_list();

@@ -97,15 +97,7 @@ CurveDerivatives curve_derivatives(const model::Case& c, path::EquilibriumSolver
     const CaseKey& key = find_key(keys[k]);
     const double p = get_key(c, keys[k]);
     double h = set.relative_step * (p != 0 ? std::abs(p) : natural_scale(key.dimension, m));
-    const auto allowed = [&](double v) {
-      switch (key.sign) {
-      case Sign::Positive: return v > 0;
-      case Sign::NonNegative: return v >= 0;
-      case Sign::Negative: return v < 0;
-      case Sign::PoissonRange: return v > -1 && v <= 0.5;
-      }
-      return true;
-    };
+    const auto allowed = [&](double v) { return broken_rule(key.sign, v) == nullptr; };
     central[k] = allowed(p - h) && allowed(p + h);
     if (!central[k] && !allowed(p + 2 * h)) h = -h; // one-sided, on the side that is allowed (nu = 0.5)
     step[k] = h;

@@ -91,13 +91,7 @@ SimulatedCurve simulate(const model::Case& c, const SimulateOptions& o) {
   auto solver = make_solver(m, c, out.solver_settings, derivatives_need_pole_to_pole(c, o.derivatives));
   out.solver = solver->name();
   const double L = m.scales.length, Fs = m.scales.force();
-  path::PathSettings ps;
-  ps.max_deformation = c.run.max_deformation / L;
-  if (c.run.max_force) ps.max_force = *c.run.max_force / Fs;
-  ps.points = c.run.points;
-  ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
-                                                                             : path::Continuation::Natural;
-  ps.solver_for = homotopy_solvers(c);
+  path::PathSettings ps = path_settings(c, m);
   if (o.progress) ps.progress = [&](double f, const path::Observables&) { o.progress(f); };
   if (o.log) ps.log = o.log;
   const auto t0 = std::chrono::steady_clock::now();

@@ -55,6 +55,17 @@ std::unique_ptr<path::EquilibriumSolver> make_solver_like(const model::Model& m,
   return std::make_unique<shooting::ShootingSolver>(m, s);
 }
 
+path::PathSettings path_settings(const model::Case& c, const model::Model& m) {
+  path::PathSettings ps;
+  ps.max_deformation = c.run.max_deformation / m.scales.length;
+  if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
+  ps.points = c.run.points;
+  ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
+                                                                             : path::Continuation::Natural;
+  ps.solver_for = homotopy_solvers(c);
+  return ps;
+}
+
 path::SolverFactory homotopy_solvers(const model::Case& c) {
   return [c](const model::Model& m) {
     nlohmann::json ignored;

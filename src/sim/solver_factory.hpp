@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include "model/case.hpp"
 #include "model/model.hpp"
+#include "path/continuation.hpp"
 #include "path/equilibrium_solver.hpp"
 #include "path/wall_homotopy.hpp"
 
@@ -22,6 +23,10 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
 /// half-shell layout for a model whose walls differ).
 std::unique_ptr<path::EquilibriumSolver> make_solver_like(const model::Model& m, const model::Case& c,
                                                           const path::EquilibriumSolver& layout);
+
+/// The path following a case's [run] asks for: max_deformation, max_force, points and
+/// continuation in the model's units, and the wall homotopy's solvers; no callbacks.
+path::PathSettings path_settings(const model::Case& c, const model::Model& m);
 
 /// Solvers for the wall homotopy's blended models (path/wall_homotopy.hpp), with the case's
 /// settings and the unknowns' layout of the case's own solver.
