@@ -89,6 +89,45 @@ TEST(EffectsSection, BadMeasurementValuesNameKeyValueAndRule) {
   expect_error("cantilever_stifness = 1", {"unknown key", "did you mean \"cantilever_stiffness\""});
 }
 
+const std::string kLipidLiquid = R"(
+[shell]
+radius = "2 um"
+area_dilatation_modulus = "0.2 N/m"
+bending_modulus = "5e-16 N*m"
+
+[fluid]
+kind = "liquid"
+
+[cantilever]
+w0 = "1e-4 N/m"
+delta_a = "50 nm"
+
+[run]
+max_deformation = "400 nm"
+)";
+
+TEST(EffectsSection, PhysicalKeysInSI) {
+  const Case c = with_effects("yield_stress = \"30 MPa\"\nprestretch = 1.02");
+  ASSERT_TRUE(c.effects.yield_stress);
+  EXPECT_DOUBLE_EQ(*c.effects.yield_stress, 30e6);
+  EXPECT_DOUBLE_EQ(c.effects.prestretch, 1.02);
+  const Case d = with_effects("yield_moment = \"2 nN\"\ndrainage_compliance = \"0.01 um^3/Pa\"", kLipidLiquid);
+  EXPECT_DOUBLE_EQ(*d.effects.yield_moment, 2e-9);
+  EXPECT_DOUBLE_EQ(d.effects.drainage_compliance, 1e-20);
+  EXPECT_TRUE(afm::model::effect_on(d, *afm::model::find_effect("drainage")));
+  EXPECT_TRUE(afm::model::effect_on(d, *afm::model::find_effect("plastic_bending")));
+}
+
+TEST(EffectsSection, BadPhysicalValuesNameKeyValueAndRule) {
+  expect_error("prestretch = 0.99", {"prestretch = 0.99", "[1, 2]"});
+  expect_error("yield_stress = \"-3 MPa\"", {"yield_stress = \"-3 MPa\"", "must be > 0"});
+  expect_error("yield_stress = \"3 MPa\"\nyield_moment = \"1 nN\"", {"yield_stress", "yield_moment", "give one"});
+  expect_error("yield_stress = \"3 MPa\"", {"yield_stress", "polymer form", "yield_moment"}, kLipidLiquid);
+  expect_error("drainage_compliance = \"1 um^3/Pa\"", {"drainage_compliance", "liquid", "polytropic_exponent"});
+  expect_error("drainage_compliance = -1e-20", {"drainage_compliance = -1e-20", "must be >= 0"}, kLipidLiquid);
+  expect_error("drainage_compliance = \"1 nm\"", {"drainage_compliance", "a volume compliance"}, kLipidLiquid);
+}
+
 TEST(EffectsSection, NoSlipContactIsOutsideTheLibrary) {
   expect_error("contact = \"no-slip\"", {"contact = \"no-slip\"", "history", "docs/effects.md"});
   expect_error("contact = \"sticky\"", {"contact = \"sticky\"", "\"frictionless\" or \"no-slip\""});
@@ -113,8 +152,18 @@ TEST(EffectKeys, ReadAndSwitchedOnByName) {
   EXPECT_EQ(c.effects.measurement.force_tilt, -3e-3);
   EXPECT_THROW(set_key(c, "sensitivity_scale", 0.0), std::invalid_argument);
   EXPECT_EQ(afm::sim::find_key("contact_offset").sign, afm::sim::Sign::Any);
+  // the two spellings of the plastic moment replace each other
+  set_key(c, "yield_moment", 1e-9);
+  set_key(c, "yield_stress", 2e7);
+  EXPECT_FALSE(c.effects.yield_moment);
+  EXPECT_EQ(get_key(c, "yield_stress"), 2e7);
+  set_key(c, "yield_moment", 1e-9);
+  EXPECT_FALSE(c.effects.yield_stress);
+  EXPECT_THROW(set_key(c, "prestretch", 0.9), std::invalid_argument);
+  set_key(c, "effects.prestretch", 1.01);
+  EXPECT_EQ(c.effects.prestretch, 1.01);
+  EXPECT_FALSE(key_applies(c, "drainage_compliance")); // a gas
   // every parameter of the library is a case key
   for (const auto& e : afm::model::effect_library())
-    if (e.kind != afm::model::EffectKind::Physical)
-      for (const auto& p : e.parameters) EXPECT_NO_THROW(afm::sim::find_key(p.key)) << p.key;
+    for (const auto& p : e.parameters) EXPECT_NO_THROW(afm::sim::find_key(p.key)) << p.key;
 }

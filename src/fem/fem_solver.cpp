@@ -225,7 +225,7 @@ Eigen::VectorXd FemSolver::sphere_guess(const path::Control& c) const {
   u.head(n_free_) = unit_sphere_;
   for (const Dof& d : map_[1])
     if (d.index >= 0) u(d.index) = unit_sphere_(d.index) + zc;
-  u(index_p()) = 2.0 * m_.gamma;
+  u(index_p()) = 2.0 * (m_.gamma + m_.unloaded_tension()); // Laplace
   u(index_zcs()) = zcs;
   return u;
 }
@@ -357,7 +357,7 @@ bool FemSolver::residual(const path::Control& c, const Eigen::VectorXd& u, Eigen
   F = g;
   const double V = -g(P); // dL/dp = -V
   const bool liquid = m_.fluid.incompressible();
-  F(P) = liquid ? V - model::FluidLaw::V0 : u(P) - m_.fluid.overpressure(V);
+  F(P) = liquid ? m_.fluid.volume_condition(V, u(P)) : u(P) - m_.fluid.overpressure(V);
   const double zp = coefficient(u, 1, 0);
   double gap_d[2] = {0.0, 0.0};
   switch (c.kind) {
@@ -399,6 +399,7 @@ bool FemSolver::residual(const path::Control& c, const Eigen::VectorXd& u, Eigen
       t.emplace_back(i, j, it.value());
     }
   if (!liquid) t.emplace_back(P, P, 1.0);
+  else if (m_.fluid.drainage != 0.0) t.emplace_back(P, P, m_.fluid.dvolume_condition_dp());
   const int zp_index = map_[1][0].index;
   switch (c.kind) {
     case path::ControlKind::CantileverPosition: t.emplace_back(Z, Z, 1.0); break;

@@ -578,8 +578,33 @@ RunSpec read_run(const Section& s) {
 // ---------------------------------------------------------------------------------------
 // [effects] (docs/effects.md; every key absent = off = the base model exactly)
 
-const Keys kEffectsKeys{"cantilever_stiffness", "contact_offset", "force_offset", "force_tilt",
-                        "sensitivity_scale", "contact"};
+const Keys kEffectsKeys{"yield_stress",         "yield_moment",   "prestretch",   "drainage_compliance",
+                        "cantilever_stiffness", "contact_offset", "force_offset", "force_tilt",
+                        "sensitivity_scale",    "contact"};
+
+/// The physical effects: terms of the shared model (bending.hpp, membrane_laws.hpp, fluid.hpp).
+void read_physical(const Section& s, const Case& c, model::EffectsSpec& e) {
+  if (s.has("yield_stress") && s.has("yield_moment"))
+    s.fail_keys({"yield_stress", "yield_moment"},
+                "give one: yield_stress (a polymer shell, m_p = sigma_y h^2 / 4) or yield_moment (m_p itself)");
+  if (!c.shell.thickness)
+    s.forbid("yield_stress", "it needs the shell's thickness (the polymer form, youngs_modulus + thickness); "
+                             "for a lipid shell give yield_moment, the fully plastic moment m_p in N");
+  e.yield_stress = s.quantity("yield_stress", Dimension::Pressure);
+  if (e.yield_stress) s.check("yield_stress", *e.yield_stress > 0, "must be > 0 (the yield stress sigma_y)");
+  e.yield_moment = s.quantity("yield_moment", Dimension::Force);
+  if (e.yield_moment)
+    s.check("yield_moment", *e.yield_moment > 0, "must be > 0 (the fully plastic moment per unit length, N m/m)");
+  e.prestretch = s.quantity("prestretch", Dimension::Dimensionless).value_or(1.0);
+  s.check("prestretch", e.prestretch >= 1.0 && e.prestretch <= 2.0,
+          "must be in [1, 2] (radius / stress-free radius; 1 = stress-free)");
+  if (c.fluid.kind != model::FluidKind::Liquid)
+    s.forbid("drainage_compliance", "it applies to [fluid] kind = \"liquid\" (for a gas, lower "
+                                    "[fluid] polytropic_exponent: the gas-leakage effect)");
+  e.drainage_compliance = s.quantity("drainage_compliance", Dimension::Compliance).value_or(0.0);
+  s.check("drainage_compliance", e.drainage_compliance >= 0,
+          "must be >= 0 (the volume lost per pressure rise, V = V0 - c (P_G - P0); 0 = impermeable)");
+}
 
 /// The measurement effects (model/measurement_effects.hpp): transforms of the solved curve.
 model::MeasurementEffects read_measurement(const Section& s, const ShellSpec& shell) {
@@ -615,6 +640,7 @@ void read_contact(const Section& s) {
 model::EffectsSpec read_effects(const Section& s, const Case& c) {
   model::EffectsSpec e;
   read_contact(s);
+  read_physical(s, c, e);
   e.measurement = read_measurement(s, c.shell);
   return e;
 }

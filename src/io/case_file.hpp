@@ -12,7 +12,8 @@
 //                                                   potential on a flat wall)
 //   [run]         max_deformation, max_force, points, solver, integrator, tolerance,
 //                 segments, snapshots
-//   [effects]     (optional; docs/effects.md, each key absent = off) cantilever_stiffness,
+//   [effects]     (optional; docs/effects.md, each key absent = off) yield_stress |
+//                 yield_moment, prestretch, drainage_compliance (liquid), cantilever_stiffness,
 //                 contact_offset, force_offset, force_tilt, sensitivity_scale; contact
 //                 ("frictionless" only)
 //

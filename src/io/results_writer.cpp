@@ -57,7 +57,11 @@ nlohmann::json wall_json(const model::WallSpec& w) {
 
 nlohmann::json effects_json(const model::EffectsSpec& e) {
   const auto& me = e.measurement;
-  return {{"cantilever_stiffness_N_per_m", opt(me.cantilever_stiffness)},
+  return {{"yield_stress_Pa", opt(e.yield_stress)},
+          {"yield_moment_N", opt(e.yield_moment)},
+          {"prestretch", e.prestretch},
+          {"drainage_compliance_m3_per_Pa", e.drainage_compliance},
+          {"cantilever_stiffness_N_per_m", opt(me.cantilever_stiffness)},
           {"contact_offset_m", me.contact_offset},
           {"force_offset_N", me.force_offset},
           {"force_tilt_N_per_m", me.force_tilt},
@@ -215,6 +219,17 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
   j["dimensionless_groups"] = {{"kb_hat", m.groups.kb_hat},     {"PA_hat", m.groups.PA_hat},
                                {"gamma_hat", m.groups.gamma_hat}, {"W0_hat", m.groups.W0_hat},
                                {"A_hat", m.groups.A_hat},       {"deltaA_hat", m.groups.dA_hat}};
+  {
+    // what the physical effects make of the model (docs/effects.md)
+    const double T0 = m.unloaded_tension();
+    j["effects"] = {
+        {"plastic_moment_N", m.bending.plastic() ? json(m.bending.m_p * F) : json(nullptr)},
+        {"stress_free_radius_m", L / m.law.prestretch},
+        {"unloaded_tension_N_per_m", T0 * m.scales.tension},
+        {"prestress_overpressure_Pa", 2.0 * T0 * m.scales.pressure()},
+        {"unloaded_overpressure_Pa", (m.fluid.P0 - m.fluid.PA) * m.scales.pressure()},
+        {"drainage_compliance_hat", m.fluid.drainage}};
+  }
   j["scales"] = {{"length_m", L}, {"tension_N_per_m", m.scales.tension}, {"force_N", F},
                  {"energy_J", m.scales.energy()}, {"pressure_Pa", m.scales.pressure()}};
   auto event = [&](const path::CurveEvent& e) {

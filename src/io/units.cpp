@@ -33,6 +33,7 @@ constexpr Unit kUnits[] = {
     {"aJ", Energy, 1e-18}, {"zJ", Energy, 1e-21},
     {"N", Force, 1.0}, {"mN", Force, 1e-3}, {"uN", Force, 1e-6}, {"nN", Force, 1e-9},
     {"pN", Force, 1e-12},
+    {"m^3/Pa", Compliance, 1.0}, {"um^3/Pa", Compliance, 1e-18}, {"um^3/kPa", Compliance, 1e-21},
 };
 // clang-format on
 
@@ -45,6 +46,7 @@ std::string_view si_name(Dimension d) {
   case Dimension::Energy: return "joules (N m)";
   case Dimension::Force: return "newtons";
   case Dimension::Dimensionless: return "";
+  case Dimension::Compliance: return "m^3/Pa";
   }
   return "";
 }
@@ -111,6 +113,7 @@ std::string_view dimension_name(Dimension d) {
   case Dimension::Energy: return "an energy or moment";
   case Dimension::Force: return "a force";
   case Dimension::Dimensionless: return "a dimensionless number";
+  case Dimension::Compliance: return "a volume compliance";
   }
   return "a quantity";
 }

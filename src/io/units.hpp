@@ -14,6 +14,7 @@ enum class Dimension {
   Energy,        ///< J = N m (bending modulus, Hamaker constant)
   Force,         ///< N
   Dimensionless, ///< a bare number
+  Compliance,    ///< m^3/Pa (a volume per pressure: the drainage compliance of docs/effects.md)
 };
 
 /// How messages name a dimension, e.g. "a length".

@@ -23,6 +23,12 @@ struct MembraneLaw {
   double b = 0.0;   ///< Mooney-Rivlin parameter of the paper's family (b = 0: neo-Hookean)
   double C = 1.0;   ///< Skalak area parameter
   double nu = 0.5;  ///< Poisson ratio of the Hookean law
+  /// Pre-stress (effects.prestretch, docs/effects.md): the reference sphere (radius R0) is the
+  /// unloaded, inflated shell; its stress-free radius is R0 / prestretch. The stretches from the
+  /// stress-free state are prestretch * l, and per reference area
+  ///   W(l1, l2) = W_sf(prestretch l1, prestretch l2) / prestretch^2,
+  /// so the Cauchy tensions are the stress-free law's at the total stretch. 1: stress-free.
+  double prestretch = 1.0;
 
   /// Shear modulus G_s (in units of chi) that gives the law a unit area-dilatation modulus.
   double shear_modulus() const {
@@ -51,8 +57,19 @@ struct MembraneLaw {
     return 0.5;
   }
 
-  /// Strain-energy density W per reference area.
+  /// Strain-energy density W per reference area (with the pre-stretch, see `prestretch`).
   template <class T> T energy(const T& l1, const T& l2) const {
+    if (prestretch == 1.0) return stress_free_energy(l1, l2);
+    return stress_free_energy(prestretch * l1, prestretch * l2) / (prestretch * prestretch);
+  }
+  /// dW/dl1 (with the pre-stretch); dW/dl2 follows by the symmetry of every law here.
+  template <class T> T dW_dl1(const T& l1, const T& l2) const {
+    if (prestretch == 1.0) return stress_free_dW_dl1(l1, l2);
+    return stress_free_dW_dl1(prestretch * l1, prestretch * l2) / prestretch;
+  }
+
+  /// Strain-energy density W_sf per stress-free area, of the stretches from the stress-free state.
+  template <class T> T stress_free_energy(const T& l1, const T& l2) const {
     const double G = shear_modulus();
     switch (kind) {
       case LawKind::NeoHookean: {
@@ -78,12 +95,12 @@ struct MembraneLaw {
     return T(0.0);
   }
 
-  /// dW/dl1, written out per law; dW/dl2 follows by the symmetry of every law here:
+  /// dW_sf/dl1, written out per law; dW/dl2 follows by the symmetry of every law here:
   /// dW_dl2(l1, l2) = dW_dl1(l2, l1). Kept beside dW_dl_from_energy() because the shooting
   /// Jacobian's right-hand side on Dual<9> takes 1.9x longer with the derived form (610 against
   /// 1150 ns per call, Definity; bench/bench_membrane_laws); tests/test_membrane_laws.cpp holds
   /// the two together on a grid of stretches for every law.
-  template <class T> T dW_dl1(const T& l1, const T& l2) const {
+  template <class T> T stress_free_dW_dl1(const T& l1, const T& l2) const {
     const double G = shear_modulus();
     switch (kind) {
       case LawKind::NeoHookean:

@@ -92,6 +92,24 @@ Model make_model(const Case& c) {
   m.bending.nu = nu;
   m.gamma = s.surface_tension / chi;
 
+  // [effects]: the physical effects (docs/effects.md); each at its off value leaves the model as it was
+  const EffectsSpec& fx = c.effects;
+  require(fx.prestretch >= 1.0 && std::isfinite(fx.prestretch), "[effects] prestretch must be >= 1");
+  m.law.prestretch = fx.prestretch;
+  require(!(fx.yield_stress && fx.yield_moment), "[effects] give yield_stress or yield_moment, not both");
+  if (fx.yield_stress) {
+    require(s.thickness.has_value(), "[effects] yield_stress needs the polymer form (youngs_modulus + thickness)");
+    require(*fx.yield_stress > 0, "[effects] yield_stress must be > 0");
+    m.bending.m_p = *fx.yield_stress * *s.thickness * *s.thickness / 4.0 / (chi * R0); // m_p = sigma_y h^2 / 4
+  } else if (fx.yield_moment) {
+    require(*fx.yield_moment > 0, "[effects] yield_moment must be > 0");
+    m.bending.m_p = *fx.yield_moment / (chi * R0);
+  }
+  require(fx.drainage_compliance >= 0, "[effects] drainage_compliance must be >= 0");
+  require(fx.drainage_compliance == 0 || c.fluid.kind == FluidKind::Liquid,
+          "[effects] drainage_compliance applies to [fluid] kind = \"liquid\"");
+  m.fluid.drainage = fx.drainage_compliance * chi / std::pow(R0, 4);
+
   m.cantilever.side = WallSide::Upper;
   m.cantilever.shape = c.cantilever.shape;
   m.cantilever.tip = make_tip(c.cantilever, R0);
@@ -107,7 +125,7 @@ Model make_model(const Case& c) {
   m.fluid.kind = c.fluid.kind;
   m.fluid.g = c.fluid.polytropic_exponent;
   m.fluid.PA = c.fluid.ambient_pressure * R0 / chi;
-  m.fluid.P0 = m.fluid.PA + 2.0 * m.gamma;
+  m.fluid.P0 = m.fluid.PA + 2.0 * (m.gamma + m.unloaded_tension()); // Laplace: the gas holds the pre-stretch
 
   m.groups.kb_hat = m.bending.kb;
   m.groups.PA_hat = m.fluid.PA;

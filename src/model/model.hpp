@@ -37,6 +37,8 @@ struct Model {
   FluidLaw fluid;
   Groups groups;
   Scales scales;
+  /// Isotropic tension of the unloaded shell, tau(1, 1): zero unless it is pre-stretched.
+  double unloaded_tension() const { return law.tension_s(1.0, 1.0); }
   /// True when cantilever and substrate are the same flat wall with the same potential, so
   /// the equatorially symmetric half problem applies.
   bool symmetric() const;

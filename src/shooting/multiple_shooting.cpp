@@ -79,7 +79,8 @@ Eigen::VectorXd ShootingSolver::sphere_guess(const path::Control& c) const {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(n_);
   u(G_ZP) = zeq + 1.0;
   u(G_LAM0) = 1.0;
-  u(G_P) = 2.0 * m_.gamma;
+  const double tension = m_.gamma + m_.unloaded_tension(); // Laplace: p = 2 (gamma + tau0)
+  u(G_P) = 2.0 * tension;
   u(G_ZCS) = zeq + 1.0 + gap + Rc;
   if (full_) {
     u(G_ZS) = zeq - 1.0;
@@ -91,8 +92,8 @@ Eigen::VectorXd ShootingSolver::sphere_guess(const path::Control& c) const {
     Y(R) = std::sin(s);
     Y(Z) = zeq + std::cos(s);
     Y(PSI) = s;
-    Y(NR) = std::sin(s) * m_.gamma * std::cos(s);
-    Y(NZ) = -std::sin(s) * m_.gamma * std::sin(s);
+    Y(NR) = std::sin(s) * tension * std::cos(s);
+    Y(NZ) = -std::sin(s) * tension * std::sin(s);
     Y(MOM) = 0.0;
     Y(VOL) = M_PI * (2.0 / 3.0 - std::cos(s) + std::pow(std::cos(s), 3) / 3.0);
   }
@@ -176,8 +177,11 @@ void ShootingSolver::end_conditions(const path::Control& c, const Eigen::VectorX
   Eigen::RowVectorXd dV;
   const double V = total_volume(u, y_end, dend, J ? &dV : nullptr);
   if (m_.fluid.incompressible()) {
-    F(row) = V - model::FluidLaw::V0;
-    if (J) J->row(row) = dV;
+    F(row) = m_.fluid.volume_condition(V, p);
+    if (J) {
+      J->row(row) = dV;
+      if (m_.fluid.drainage != 0.0) (*J)(row, G_P) += m_.fluid.dvolume_condition_dp();
+    }
   } else {
     F(row) = p - m_.fluid.overpressure(V);
     if (J) { J->row(row) = -m_.fluid.doverpressure_dV(V) * dV; (*J)(row, G_P) += 1.0; }

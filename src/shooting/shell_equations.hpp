@@ -35,7 +35,8 @@ struct Closure {
 };
 
 /// Computes the closure at (s0, y). Returns 0, or 1 (recoverable) when the state has left the
-/// physical domain (r <= 0, no stretch gives the tension, no closest point on the tip).
+/// physical domain (r <= 0, no stretch gives the tension, no curvature gives the moment, no
+// closest point on the tip).
 template <class T>
 int close_state(const model::Model& m, double s0, const T* y, const T& zcs, Closure<T>& c) {
   using std::cos;
@@ -46,7 +47,7 @@ int close_state(const model::Model& m, double s0, const T* y, const T& zcs, Clos
   const T spsi = sin(y[PSI]), cpsi = cos(y[PSI]);
   c.lam_phi = r / sin0;
   c.Kphi = spsi / sin0 - 1.0;
-  c.Ks = m.bending.strain_s_for_moment(y[MOM] / sin0, c.Kphi);
+  if (!m.bending.strain_s_for_moment(y[MOM] / sin0, c.Kphi, c.Ks)) return 1;
   if (!m.cantilever.interaction(r, y[Z], zcs, c.w_c, c.wc_r, c.wc_z)) return 1;
   if (!m.substrate.interaction(r, y[Z], T(0.0), c.w_s, c.ws_r, c.ws_z)) return 1;
   c.g = m.gamma + c.w_c + c.w_s;

@@ -78,6 +78,27 @@ double* effect_field(Case& c, const std::string& n, std::string* why, bool creat
     *why = std::string("the effect is off ([effects] ") + n + " absent: " + off + ")";
     return nullptr;
   };
+  auto& fx = c.effects;
+  if (n == "yield_stress") {
+    if (!c.shell.thickness) {
+      *why = "it needs the polymer form (youngs_modulus + thickness); yield_moment applies to every shell";
+      return nullptr;
+    }
+    double* f = absent(fx.yield_stress, "elastic bending");
+    if (f && create) fx.yield_moment.reset(); // one plastic moment: the other spelling goes
+    return f;
+  }
+  if (n == "yield_moment") {
+    double* f = absent(fx.yield_moment, "elastic bending");
+    if (f && create) fx.yield_stress.reset();
+    return f;
+  }
+  if (n == "prestretch") return &fx.prestretch;
+  if (n == "drainage_compliance") {
+    if (c.fluid.kind == model::FluidKind::Liquid) return &fx.drainage_compliance;
+    *why = "it is a parameter of [fluid] kind = \"liquid\" (a gas leaks through polytropic_exponent)";
+    return nullptr;
+  }
   if (n == "cantilever_stiffness") return absent(me.cantilever_stiffness, "the deflection removed");
   if (n == "contact_offset") return &me.contact_offset;
   if (n == "force_offset") return &me.force_offset;
@@ -183,6 +204,10 @@ const std::vector<CaseKey>& case_keys() {
       {"hamaker", D::Energy, Sign::Negative, "Hamaker constant A of eqn (2), < 0 (both walls, or one)"},
       {"tip_radius", D::Length, Sign::Positive, "tip radius Rc (cantilever.tip_radius)"},
       // [effects] (model/effects.hpp): absent = off
+      {"yield_stress", D::Pressure, Sign::Positive, "yield stress sigma_y of plastic bending (polymer form)"},
+      {"yield_moment", D::Force, Sign::Positive, "fully plastic bending moment m_p per unit length"},
+      {"prestretch", D::Dimensionless, Sign::AtLeastOne, "radius / stress-free radius (pre-stress)"},
+      {"drainage_compliance", D::Compliance, Sign::NonNegative, "drainage compliance c, V = V0 - c (P_G - P0) (liquid)"},
       {"cantilever_stiffness", D::Tension, Sign::Positive, "cantilever spring constant k_c left in the displacement"},
       {"contact_offset", D::Length, Sign::Any, "contact-point offset d0 of the displacement"},
       {"force_offset", D::Force, Sign::Any, "force baseline offset a"},
