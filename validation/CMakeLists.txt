@@ -6,10 +6,10 @@ target_link_libraries(reissner_table PRIVATE afm_core)
 # seconds; it fails when a pinned number of validation/expected.json moves beyond its tolerance
 # (or a case takes more than 120 s). Debian's python3 on purpose (python3-matplotlib,
 # python3-numpy); a pyenv python3 on PATH may lack them. Outputs go to the build tree.
-# Not listed: pla_fig10_R5 (complete since the wall homotopy, ed18aae, but in 107-288 s) and
-# definity_manufacturer (complete since 719e20a, but in 866 s); the full reproduce.py run checks
-# them (docs/reproduction.md). The MF capsules (Fig. 11) complete since 3069626, in 1-5 s;
-# pla_fig10_R2 since ed18aae, in 7-27 s.
+# Not listed: pla_fig10_R5 (~90 s) and definity_manufacturer (~40 s), and the sensitivity cases
+# whose runs take minutes; the full reproduce.py run checks them (docs/reproduction.md, with the
+# times of the last run). The test runs odeint (faster); the full report uses the default
+# integrator, and definity_fig7 is run with both and compared in either mode.
 set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
 set(AFM_REPRODUCE_FAST_CASES
     pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
@@ -19,7 +19,7 @@ if(AFM_BUILD_TESTS)
   if(EXISTS ${AFM_VALIDATION_PYTHON})
     add_test(NAME reproduce_fast_cases
       COMMAND ${AFM_VALIDATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reproduce.py --check --timeout-fails
-              --jobs 2 --timeout 120 --binary $<TARGET_FILE:afmshell>
+              --jobs 2 --timeout 120 --integrator odeint --binary $<TARGET_FILE:afmshell>
               --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce-fast
               --only ${AFM_REPRODUCE_FAST_CASES})
     set_tests_properties(reproduce_fast_cases PROPERTIES LABELS slow TIMEOUT 600)
