@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 
 namespace afm::analysis::detail {
 namespace {
@@ -93,18 +94,14 @@ struct VectorFree {
   void operator()(gsl_vector* v) const { gsl_vector_free(v); }
 };
 
-/// GSL's default handler aborts the process; off while the fit runs (process-wide: fits do not
-/// run in parallel threads).
-class GslHandlerOff {
- public:
-  GslHandlerOff() : old_(gsl_set_error_handler_off()) {}
-  ~GslHandlerOff() { gsl_set_error_handler(old_); }
-  GslHandlerOff(const GslHandlerOff&) = delete;
-  GslHandlerOff& operator=(const GslHandlerOff&) = delete;
-
- private:
-  gsl_error_handler_t* old_;
-};
+/// GSL's default handler aborts the process. It is turned off once, for the whole process, and
+/// never restored: the handler is a process-wide global, and toggling it around each fit would
+/// race between fits running in parallel threads (afmshell fit DIR/). Every GSL call here
+/// returns its status, which is checked.
+void gsl_errors_as_status() {
+  static std::once_flag once;
+  std::call_once(once, [] { gsl_set_error_handler_off(); });
+}
 
 std::vector<std::vector<double>> to_rows(const gsl_matrix* J, double scale) {
   std::vector<std::vector<double>> out(J->size1, std::vector<double>(J->size2));
@@ -136,7 +133,7 @@ std::vector<double> internal_stderr(const std::vector<std::vector<double>>& J, c
 
 LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int max_iterations,
                               const std::function<void(int, double)>& on_iteration) {
-  const GslHandlerOff handler_off;
+  gsl_errors_as_status();
   const std::size_t n = problem.rows(), p = problem.size();
   double fscale = 0;
   for (double f : problem.force()) fscale = std::max(fscale, std::abs(f));

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace afm::io {
 namespace {
@@ -125,7 +127,12 @@ std::vector<ExtraColumn> measured_extra_columns(const model::Model& m, const pat
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part-" + std::to_string(::getpid());
+  // Unique per process, thread and call: parallel workers (fit/estimate of a folder, sweeps)
+  // may write the same path at once.
+  static std::atomic<unsigned long> calls{0};
+  const std::string tmp = path + ".part-" + std::to_string(::getpid()) + "-" +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())) + "-" +
+                          std::to_string(calls++);
   bool written = false;
   {
     std::ofstream f(tmp, std::ios::binary);
