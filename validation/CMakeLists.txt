@@ -14,7 +14,7 @@ set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotl
 set(AFM_REPRODUCE_FAST_CASES
     pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
     mf_fig11_mercade mf_fig11_eqn17 pla_fig10_R2 tabletennis_fig6
-    teaching_reissner teaching_pogorelov teaching_cubic)
+    teaching_reissner teaching_pogorelov teaching_cubic tabletennis_fig6_gas lipid_abousaleh_fig9_pa2p3)
 if(AFM_BUILD_TESTS)
   if(EXISTS ${AFM_VALIDATION_PYTHON})
     add_test(NAME reproduce_fast_cases

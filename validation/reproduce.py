@@ -5,9 +5,9 @@ Lytra, Sboros, Giannakopoulos & Pelekasis, Soft Matter 16, 4661 (2020), section 
 
 For every case in the CASES table below the script runs
 
-    build/afmshell curve cases/<case>.toml --out OUT/<case> --integrator odeint --no-plot
+    build/afmshell curve cases/<case>.toml --out OUT/<case> --no-plot   [--integrator NAME]
 
-(two at a time with --jobs 2), then draws one PNG per case into OUT/figures/ (force against
+(two at a time with --jobs 2; the case file's integrator, afmshell's default CVODES, unless --integrator), then draws one PNG per case into OUT/figures/ (force against
 Delta_C with the asymptotes of eqns 13b, 14, 16b, 17a/b; shapes; disjoining-pressure profiles;
 energy components, eqn 12) and writes validation/REPORT.md: for each claim of the paper the
 paper's number, the code's number, the difference and a verdict. A case that cannot run yet
@@ -27,9 +27,15 @@ Usage (from the repository root, after `cmake --build build --target afmshell`):
 --check          exit 1 when a non-pending number of validation/expected.json is missed
 --timeout-fails  with --check, a timed-out case fails its non-pending entries (CTest uses it)
 --binary PATH    the afmshell to run (default build/afmshell; CTest passes its own build's)
+--integrator X   case (default: the case file's), cvodes or odeint (CTest uses odeint, faster)
 --report PATH    where to write the report instead of the default above
 
 The buckling point is afmshell's own (metadata.json "buckling"); the script does not detect it.
+
+Rows are of four kinds, counted apart in the report's head: substantive claims of the paper, printed
+dimensionless groups (arithmetic on the inputs), teaching-case claims and code checks; information
+rows and the findings of sensitivity runs are shown but not counted. Every note is written from the
+run's own numbers.
 
 Numbers the script computes for every case are also written to OUT/numbers.json; the pinned
 values and tolerances of validation/expected.json are checked against them in the report.
@@ -382,7 +388,8 @@ def film_sensitivity_note(r, s):
     name = getattr(s, "name", None)
     if s is None or not s.has_curve or s.cubic_fit() is None:
         return "The film-sensitivity run has not been run in this report (or gave no curve)."
-    a, b = r.cubic_fit(), s.cubic_fit()
+    b = s.cubic_fit()
+    a = r.cubic_fit(b["lo"], b["hi"])  # the base case on the rerun's range
     law = a["law"]
     gap = a[law] - a["code"]
     share = (b["code"] - a["code"]) / gap if gap else 0.0
@@ -397,11 +404,11 @@ def film_sensitivity_note(r, s):
                "so the film accounts for %.0f%% of the difference and the rest remains with a weak, short-range "
                "film (where (%s) assumes a contact small against R0)" % (100 * share, law))
     return ("Film-sensitivity run `%s` (W0^ = %.2g instead of %.2g, deltaA = %s instead of %s): contact radius "
-            "at F = 0 %.2f R0 instead of %.2f R0, exponent %.2f on Delta_C = %s-%s where this case gives %.2f and "
-            "(%s) %.2f on its own range (%.2f here): it moves %.0f%% of the way to (%s), %s."
+            "at F = 0 %.2f R0 instead of %.2f R0; on Delta_C = %s-%s its exponent is %.2f where %s gives %.2f and "
+            "(%s) %.2f (%.2f with %s's film): it moves %.0f%% of the way to (%s), %s."
             % (name, gs["W0_hat"], g["W0_hat"], length(das), length(da), a0s / s.radius, a0 / r.radius,
-               b["code"], length(b["lo"]), length(b["hi"]), a["code"], law, b[law], a[law], 100 * share, law,
-               verdict))
+               length(b["lo"]), length(b["hi"]), b["code"], r.name, a["code"], law, b[law], a[law], r.name,
+               100 * share, law, verdict))
 
 
 @dataclass
@@ -499,7 +506,8 @@ class Upturn:
         if not r.has_curve or lo is None or r.reached < 1.2 * lo:
             return {}
         n = [x for _, _, x in self._windows(r)]
-        return {"upturn_exponent_first": n[0], "upturn_exponent_last": n[-1]} if None not in n else {}
+        return {"upturn_exponent_first": n[0], "upturn_exponent_last": n[-1],
+                "upturn_exponent_rise": min(b - a for a, b in zip(n[:-1], n[1:]))} if None not in n else {}
 
     def rows(self, r, _all):
         lo = self.start(r)
@@ -1493,11 +1501,11 @@ class Result:
         fl = self.meta["case"]["fluid"]
         return fl["kind"] == "gas" and fl.get("polytropic_exponent", 0) > 0
 
-    def cubic_fit(self):
-        """Log-log exponent of F on the upper half of the curve, and of eqns (17a), (17b) on the same
-        range; "law" names the one that applies: (17a) for a compressible gas, (17b) otherwise."""
+    def cubic_fit(self, lo=None, hi=None):
+        """Log-log exponent of F on the upper half of the curve (or on [lo, hi]), and of eqns (17a), (17b)
+        on the same range; "law" names the one that applies: (17a) for a compressible gas, (17b) otherwise."""
         d, f = self.mono["delta_c_m"], self.mono["force_N"]
-        w = d >= 0.5 * d[-1]
+        w = (d >= 0.5 * d[-1]) if lo is None else (d >= lo * (1 - 1e-9)) & (d <= hi * (1 + 1e-9))
         code = loglog_slope(d[w], f[w])
         if code is None:
             return None
@@ -1505,7 +1513,7 @@ class Result:
         f17a = self.reissner_force(d[w]) + self.cubic_force_gas(d[w])
         return {"code": code, "17b": loglog_slope(d[w], f17b), "17a": loglog_slope(d[w], f17a),
                 "eqn17b": loglog_slope(d[w], f17b), "law": "17a" if self.compressible_gas else "17b",
-                "lo": float(d[w][0]), "hi": float(d[-1])}
+                "lo": float(d[w][0]), "hi": float(d[w][-1])}
 
     def post_buckling_fit(self):
         """Log-log exponent of F after buckling (from 1.1 x the buckling point to the end)."""
