@@ -379,15 +379,23 @@ class CubicExponent:
         if v != AGREES:
             note = note_text(self.note, r, all_results) or adhesive_patch_note(r)
             if self.sensitivity:
-                note = (note + " " if note else "") + film_sensitivity_note(r, all_results.get(self.sensitivity))
+                sens = all_results.get(self.sensitivity)
+                base = all_results.get(CASES[self.sensitivity].sensitivity_of)
+                if base is not None and base is not r and base.has_curve and r.meta and base.cubic_fit():
+                    g, gb = r.meta["dimensionless_groups"], base.meta["dimensionless_groups"]
+                    note += (" %s has this case's kb^ (%.2g against %.2g here) and PA^ (%.3g against %.3g) with a "
+                             "flat cantilever; its exponent is %.2f on its own upper half."
+                             % (base.name, gb["kb_hat"], g["kb_hat"], gb["PA_hat"], g["PA_hat"],
+                                base.cubic_fit()["code"]))
+                note = (note + " " if note else "") + film_sensitivity_note(base, sens)
         return [Row(claim, paper, code, "%+.2f against (%s)" % (fit["code"] - fit[law], law), v, note)]
 
 
 def film_sensitivity_note(r, s):
     """What the rerun with a weaker, shorter-range film (case s) showed about this case's exponent."""
     name = getattr(s, "name", None)
-    if s is None or not s.has_curve or s.cubic_fit() is None:
-        return "The film-sensitivity run has not been run in this report (or gave no curve)."
+    if s is None or not s.has_curve or s.cubic_fit() is None or r is None or not r.has_curve:
+        return "The film-sensitivity run and its base case are not both in this report (or one gave no curve)."
     b = s.cubic_fit()
     a = r.cubic_fit(b["lo"], b["hi"])  # the base case on the rerun's range
     law = a["law"]
@@ -401,13 +409,15 @@ def film_sensitivity_note(r, s):
                "so the film is not the cause: the exponent stays below (%s) with a weak, short-range film, and the "
                "difference lies in (%s) itself, whose cubic term assumes a contact small against R0" % (law, law)
                if share < 0.2 else
-               "so the film accounts for %.0f%% of the difference and the rest remains with a weak, short-range "
-               "film (where (%s) assumes a contact small against R0)" % (100 * share, law))
+               "so the film accounts for %.0f%% of the difference; the rest remains with a film that leaves almost "
+               "no contact at F = 0, so it lies between the model and the leading-order law (%s) at these "
+               "deformations (Delta/R0 up to %.2f per pole), not in the film" % (100 * share, law,
+                                                                               b["hi"] / 2 / s.radius))
     return ("Film-sensitivity run `%s` (W0^ = %.2g instead of %.2g, deltaA = %s instead of %s): contact radius "
             "at F = 0 %.2f R0 instead of %.2f R0; on Delta_C = %s-%s its exponent is %.2f where %s gives %.2f and "
-            "(%s) %.2f (%.2f with %s's film): it moves %.0f%% of the way to (%s), %s."
+            "(%s) %.2f: it moves %.0f%% of the way to (%s), %s."
             % (name, gs["W0_hat"], g["W0_hat"], length(das), length(da), a0s / s.radius, a0 / r.radius,
-               length(b["lo"]), length(b["hi"]), b["code"], r.name, a["code"], law, b[law], a[law], r.name,
+               length(b["lo"]), length(b["hi"]), b["code"], r.name, a["code"], law, a[law],
                100 * share, law, verdict))
 
 
@@ -777,6 +787,70 @@ class BendingNegligible:
 
 
 @dataclass
+class ElasticDominant:
+    """Fig. 8(a): "The dominant energies are the elastic components, i.e. stretching and bending": at the
+    paper's shapes the largest |W_i| (stretching, bending, interaction, gas, surface) is an elastic one."""
+    at: tuple
+    source: str
+
+    def rows(self, r, _all):
+        claim = "the elastic energies are the largest components at Delta_C = %s, %s" % (
+            ", ".join(length(x) for x in self.at), self.source)
+        paper = "largest |W_i| is stretching or bending"
+        if not r.has_curve or r.reached < max(self.at) * (1 - 1e-6):
+            return [pending(claim, paper, r.why_not())]
+        names = [("W_stretch_J", "stretching"), ("W_bend_J", "bending"), ("W_int_J", "interaction"),
+                 ("W_gas_J", "gas"), ("W_surface_J", "surface")]
+        d = r.mono["delta_c_m"]
+        parts, ok = [], True
+        for x in self.at:
+            mags = [(abs(float(np.interp(x, d, r.energy(c)))), n) for c, n in names]
+            top = max(mags)
+            elastic = max(m for m in mags if m[1] in ("stretching", "bending"))
+            ok &= top[1] in ("stretching", "bending")
+            parts.append("%s: %s largest (elastic %.2g of it)" % (length(x), top[1], elastic[0] / top[0]))
+        first, changes = r.energy_crossovers()
+        without = all(max((abs(float(np.interp(x, d, r.energy(c)))), n) for c, n in names if n != "interaction")[1]
+                      in ("stretching", "bending") for x in self.at)
+        note = "" if ok else ("the largest |W_i^| is %s at the start and changes at %s. The paper's text names the "
+                              "elastic, gas-compression and surface energies of Fig. 8(a) and does not say whether its "
+                              "W_i include the interaction energy of the film; without it the elastic energies are "
+                              "%s at the three deformations."
+                              % (first, ", ".join("Delta_C = %s (%s)" % (length(x), w) for x, w in changes) or
+                                 "no Delta_C", "the largest" if without else "not the largest"))
+        return [Row(claim, paper, "; ".join(parts), "", AGREES if ok else DIFFERS, note)]
+
+
+@dataclass
+class SymmetricPressure:
+    """Fig. 8(b): "the flat cantilever and substrate surfaces are characterized by the same properties
+    (W0, deltaA) ... Therefore the two profiles must be symmetric for the same deformation and this is
+    indeed reflected in the numerically obtained profiles": Pi^ on the cantilever against Pi^ on the
+    substrate at the mirrored point, at every shape."""
+    source: str
+
+    def numbers(self, r, _all):
+        if not r.shapes:
+            return {}
+        worst = 0.0
+        for sh in r.shapes:
+            p = sh["data"]
+            north = p["s0"] <= math.pi / 2
+            mirror = np.interp(math.pi - p["s0"][north], p["s0"], p["Pi_substrate_hat"])
+            top = max(np.abs(p["Pi_cantilever_hat"][north]).max(), 1e-300)
+            worst = max(worst, float(np.abs(p["Pi_cantilever_hat"][north] - mirror).max() / top))
+        return {"pressure_asymmetry_max": worst}
+
+    def rows(self, r, _all):
+        claim = "cantilever and substrate Pi^ profiles symmetric, %s" % self.source
+        paper = "max |Pi^_cantilever - Pi^_substrate(mirror)| / max Pi^ <= 1e-3"
+        if not r.has_curve or not r.shapes:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else "no shapes written")]
+        x = self.numbers(r, _all)["pressure_asymmetry_max"]
+        return [Row(claim, paper, "%.2g at the %d shapes" % (x, len(r.shapes)), "", AGREES if x <= 1e-3 else DIFFERS)]
+
+
+@dataclass
 class FilmSensitivity:
     """A rerun of `base` with a weaker, shorter-range film: how far its cubic exponent moves."""
     base: str
@@ -1013,6 +1087,9 @@ CASES = {
         claims=[NoBuckling(400 * NM, "Fig. 7(c-e)"),
                 GasShare(300 * NM, "slight", "Fig. 8(a): 'a slight increase' at Delta_C = 300 nm"),
                 CubicExponent("Fig. 7(a, b): 'the nearly cubic increase with increasing deformation'"),
+                ElasticDominant((77 * NM, 200 * NM, 400 * NM), "Fig. 8(a): 'The dominant energies are the elastic "
+                                "components, i.e. stretching and bending'"),
+                SymmetricPressure("Fig. 8(b): 'the two profiles must be symmetric for the same deformation'"),
                 IntegratorAgreement()],
         other_integrator=True),
     "definity_manufacturer": CaseSpec(
@@ -1611,8 +1688,8 @@ def adhesive_patch_note(r):
     if a0 <= 0.1 * r.radius:
         return ""
     return ("at zero force the adhesive contact already has radius %s (%.2f R0, W0^ = %.2g): the "
-            "overpressure on that flat patch carries load from the start, so the asymptotes (13b), (17b), "
-            "which assume a point contact at Delta = 0, do not apply to this case"
+            "overpressure on that flat patch carries load from the start, while the asymptotes (13b), (17b) "
+            "assume a point contact at Delta = 0."
             % (length(a0), a0 / r.radius, r.meta["dimensionless_groups"]["W0_hat"]))
 
 
