@@ -851,6 +851,30 @@ class SymmetricPressure:
 
 
 @dataclass
+class ForceAgainst17b:
+    """Information: F at the end of the curve against eqn (17b) with the case's chi and kb (for a pair of
+    parameters the paper fitted with (17) to a measured curve, the measured curve's own fit)."""
+    source: str
+
+    def numbers(self, r, _all):
+        return {"force_over_17b_end": float(r.mono["force_N"][-1] / (r.reissner_force(r.reached) +
+                                                                     r.cubic_force(r.reached)))} \
+            if r.has_curve else {}
+
+    def rows(self, r, _all):
+        claim = "F at the end of the curve against eqn (17b) with the case's parameters, %s" % self.source
+        if not r.has_curve:
+            return [pending(claim, "F_(17b)", r.why_not())]
+        f17 = r.reissner_force(r.reached) + r.cubic_force(r.reached)
+        x = self.numbers(r, _all)["force_over_17b_end"]
+        return [Row(claim, force(f17), "%s at Delta_C = %s" % (force(float(r.mono["force_N"][-1])), length(r.reached)),
+                    rel(x, 1.0), INFORMATION,
+                    "information: the paper fitted these parameters with (17) to the measured curve and says the "
+                    "simulation with them underestimates the force at larger deformations; the measured curve is "
+                    "not in the repository, so (17b) stands in for it here (F / F_(17b) = %.2f)" % x)]
+
+
+@dataclass
 class FilmSensitivity:
     """A rerun of `base` with a weaker, shorter-range film: how far its cubic exponent moves."""
     base: str
@@ -965,9 +989,10 @@ def fig9_pa_note(r, all_results):
     a, b = (r.reissner_force(dc) + r.cubic_force_gas(dc)), (s.reissner_force(dc) + s.cubic_force_gas(dc))
     closer = "PA^ = 23" if abs(f - f17b) < abs(fs - f17b) else "PA^ = 2.3"
     return text + (" Run at the printed PA^ (case `lipid_abousaleh_fig9_pa2p3`, P_A = %.6g Pa): F = %s at Delta_C = "
-                   "%s against %s with PA^ = %.3g (%s); (17a) gives %s and %s. Buckling: %s and %s. The paper fitted "
-                   "chi with (13) + (16b) on the measured curve and says its simulation agrees with that curve 'in "
-                   "excellent agreement'; (17b) with the case's chi gives %s there, closer to the run with %s. The "
+                   "%s against %s with PA^ = %.3g (%s); (17a) gives %s at the printed PA^ and %s at the inputs' PA^. "
+                   "Buckling: %s at the printed PA^, %s at the inputs'. The paper fitted "
+                   "chi with (13) + (16b) on the measured curve and says 'the experimental and the numerical curves "
+                   "are in excellent agreement'; (17b) with the case's chi gives %s there, closer to the run with %s. The "
                    "curve itself is not printed in numbers, so this is indirect: the claims checked (no buckling, "
                    "flattened shapes) hold with either P_A."
                    % (s.meta["case"]["fluid"]["ambient_pressure_Pa"], force(fs), length(dc), force(f),
@@ -1121,6 +1146,7 @@ CASES = {
         groups={"kb_hat": "1.4e-3", "PA_hat": "2.4e-3"},
         group_notes={"PA_hat": mf17_pa_note},
         claims=[PairComparison("mf_fig11_mercade", "Fig. 11(a), section III-C"),
+                ForceAgainst17b("section III-C: 'underestimating the force required to generate larger deformations'"),
                 NoBuckling(1.76 * UM, "section III-C: the eqn (17) estimates 'recover the aspects of the "
                            "deformed shell illustrated in panels Fig. 11(b-d)'"),
                 NoDimple("section III-C, as Fig. 11(b)")],
