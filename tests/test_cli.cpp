@@ -115,7 +115,7 @@ TEST(Cli, DerivativeColumnsFollowTheCurveColumns) {
   ASSERT_EQ(run("curve " + c + " --no-plot -q --derivatives bending_modulus,w0 --out " + out_dir, out), 0) << out;
   const std::string csv = slurp(out_dir + "/curve.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
-  EXPECT_NE(header.find(",ring_contact,dF_dbending_modulus,dF_dw0"), std::string::npos) << header;
+  EXPECT_NE(header.find(",ring_contact,solve_flags,dF_dbending_modulus,dF_dw0"), std::string::npos) << header;
   // A stiffer bending modulus pushes back harder: dF/dkb > 0 at the last point.
   const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
   const double dkb = std::stod(last.substr(0, last.rfind(',')).substr(last.substr(0, last.rfind(',')).rfind(',') + 1));

@@ -38,6 +38,10 @@ struct Stopped : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+const char* continuation_name(const path::ForceCurve& c) {
+  return c.continuation == path::Continuation::Arclength ? "arclength" : "natural";
+}
+
 struct Traced {
   std::unique_ptr<path::EquilibriumSolver> solver;
   path::ForceCurve curve;
@@ -49,11 +53,7 @@ Traced trace(const model::Case& c, const model::Model& m, double solve_timeout) 
   nlohmann::json settings;
   t.solver = sim::make_solver(m, c, settings);
   t.name = t.solver->name();
-  path::PathSettings ps;
-  ps.max_deformation = c.run.max_deformation / m.scales.length;
-  if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
-  ps.points = c.run.points;
-  ps.solver_for = sim::homotopy_solvers(c);
+  path::PathSettings ps = sim::path_settings(c, m); // [run] continuation and budget as `curve` reads them
   Watchdog watchdog(solve_timeout, [solve_timeout] {
     std::fprintf(stderr, "\nafmshell crosscheck: stopped: no equilibrium solve finished within %g s (--solve-timeout)\n",
                  solve_timeout);
@@ -62,8 +62,8 @@ Traced trace(const model::Case& c, const model::Model& m, double solve_timeout) 
   ps.log = [&](const std::string&) { watchdog.beat(); };
   t.curve = path::trace_curve(*t.solver, m, ps);
   const double end = t.curve.points.empty() ? 0.0 : t.curve.points.back().delta_c * m.scales.length;
-  std::printf("  %-8s (%d unknowns): %s, %zu points up to Delta_C = %.1f nm%s%s\n", t.name.c_str(),
-              settings["unknowns"].get<int>(), t.curve.complete ? "complete" : "STOPPED", t.curve.points.size(),
+  std::printf("  %-8s (%d unknowns, %s continuation): %s, %zu points up to Delta_C = %.1f nm%s%s\n",
+              t.name.c_str(), settings["unknowns"].get<int>(), continuation_name(t.curve), t.curve.complete ? "complete" : "STOPPED", t.curve.points.size(),
               end * 1e9, t.curve.complete ? "" : ": ", t.curve.complete ? "" : io::finite_text(t.curve.reason).c_str());
   return t;
 }
@@ -142,6 +142,8 @@ int run_crosscheck(CrosscheckOptions o) {
     if (ua.size() > 0 && ub.size() > 0)
       cmp.shape_distance = analysis::profile_distance(a.solver->profile(ua), b.solver->profile(ub)) * L;
     extra = {{"complete", {{a.name, a.curve.complete}, {b.name, b.curve.complete}}},
+             {"continuation", {{a.name, continuation_name(a.curve)}, {b.name, continuation_name(b.curve)}}},
+             {"limit_points", {{a.name, a.curve.limit_points.size()}, {b.name, b.curve.limit_points.size()}}},
              {"interpolated_samples", {{a.name, sa.interpolated}, {b.name, sb.interpolated}}}};
     print_solve_notes(sa);
     print_solve_notes(sb);
@@ -177,7 +179,8 @@ int run_crosscheck(CrosscheckOptions o) {
     auto sa = analysis::sample_curve(*a.solver, m, a.curve, external->delta_c, "afmshell-" + a.name);
     print_solve_notes(sa);
     cmp = analysis::compare_curves(sa, *external, o.tolerance);
-    extra = {{"complete", a.curve.complete}, {"against", o.against}, {"points_outside_range", dropped},
+    extra = {{"complete", a.curve.complete}, {"continuation", continuation_name(a.curve)},
+             {"against", o.against}, {"points_outside_range", dropped},
              {"interpolated_samples", sa.interpolated}};
   }
   std::printf("  compared at common Delta_C values, each afmshell curve solved exactly at z_cs = z_cs(F=0) - Delta_C%s\n",

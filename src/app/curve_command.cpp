@@ -144,17 +144,26 @@ int run_curve(CurveOptions o) {
   watchdog->beat();
   std::vector<double> snaps_hat;
   for (double d : c.run.snapshots) snaps_hat.push_back(d / L);
-  const auto profiles = path::snapshot_profiles(*solver, curve, snaps_hat);
+  // A curve stopped on its budget solves nothing more: its snapshots are its own points' shapes.
+  const auto profiles =
+      path::snapshot_profiles(*solver, curve, snaps_hat, curve.budget_stop == path::BudgetStop::None);
   watchdog.reset(); // the solves are done: from here on nothing may remove the staged run
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   io::write_curve_csv(folder.path("curve.csv"), m, curve, extra);
   io::write_asymptotes_csv(folder.path("asymptotes.csv"), m, curve);
-  for (const auto& [d, prof] : profiles)
-    io::write_profile_csv(folder.path("shapes/shape_" + nm_label(d * L) + ".csv"), m, prof);
+  std::vector<std::string> shape_files;
+  std::size_t shapes_written = 0;
+  for (const auto& snap : profiles) {
+    shape_files.push_back(snap.written ? "shapes/shape_" + nm_label(snap.at * L) + ".csv" : "");
+    if (!snap.written) continue;
+    io::write_profile_csv(folder.path(shape_files.back()), m, snap.profile);
+    ++shapes_written;
+  }
   io::RunInfo info{solver->name(), settings, secs};
   nlohmann::json meta = io::metadata(c, m, curve, info);
   meta["asymptotes"] = io::asymptotes_metadata(m);
+  meta["snapshots"] = io::snapshots_metadata(m, profiles, shape_files);
   if (!dkeys.empty()) {
     meta["derivatives"] = {{"keys", dkeys},
                            {"columns", "dF_d<KEY>: dF/dKEY at fixed Delta_C [N per SI unit of the key], implicit-function "
@@ -163,9 +172,15 @@ int run_curve(CurveOptions o) {
   }
   io::write_text_atomically(folder.path("metadata.json"), meta.dump(2) + "\n");
 
-  if (!o.quiet) print_summary(folder.dir(), m, curve, secs, profiles.size());
+  if (!o.quiet) print_summary(folder.dir(), m, curve, secs, shapes_written);
   else if (!curve.complete)
     std::fprintf(stderr, "afmshell curve: stopped: %s\n", io::finite_text(curve.reason).c_str());
+  for (const auto& snap : profiles) {
+    if (snap.failure.empty() || curve.budget_stop != path::BudgetStop::None) continue; // budget: in metadata.json
+    std::fprintf(stderr, "afmshell curve: snapshot at Delta_C = %.1f nm: %s%s\n", snap.requested * L * 1e9,
+                 io::finite_text(snap.failure).c_str(),
+                 snap.written ? " (the nearest point's shape is written instead)" : "");
+  }
   if (o.plot && !curve.points.empty()) plot(folder, o.quiet);
   folder.commit();
   return curve.complete && derivative_error.empty() ? 0 : 3;
@@ -194,6 +209,12 @@ void add_curve_command(CLI::App& app) {
   sub->add_option("--elements", opts->run.elements,
                   "number of FEM elements (solver fem; 4..20000, default 400; meshes too coarse for the "
                   "bending length are refused)");
+  sub->add_option("--max-solves", opts->run.max_solves,
+                  "override [run] max_solves: stop the path following after this many equilibrium solves (0 = no "
+                  "budget); the curve so far is written, marked stopped, exit code 3");
+  sub->add_option("--time-limit", opts->run.time_limit,
+                  "override [run] time_limit: stop the path following after this wall time, e.g. 90, \"90 s\", "
+                  "\"5 min\" (0 = no budget); the curve so far is written, marked stopped, exit code 3");
   sub->add_option("--solve-timeout", opts->solve_timeout,
                   "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
                   "default 300)")

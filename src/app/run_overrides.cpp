@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "io/case_file.hpp"
+#include "io/units.hpp"
 
 namespace afm::app {
 namespace {
@@ -47,11 +48,15 @@ void apply_overrides(model::Case& c, const RunOverrides& o) {
   if (!o.tolerance.empty()) c.run.tolerance = number("tolerance", o.tolerance);
   if (!o.segments.empty()) c.run.segments = integer("segments", o.segments);
   if (!o.elements.empty()) c.run.segments = integer("elements", o.elements);
+  if (!o.max_solves.empty()) c.run.max_solves = integer("max-solves", o.max_solves);
+  if (!o.time_limit.empty()) c.run.time_limit = io::parse_quantity(o.time_limit, io::Dimension::Time, "--time-limit");
   io::check_run(c.run, [&](std::string_view key) {
     if (key == "points" && !o.points.empty()) return "--points " + o.points;
     if (key == "tolerance" && !o.tolerance.empty()) return "--tolerance " + o.tolerance;
     if (key == "segments" && !o.elements.empty()) return "--elements " + o.elements;
     if (key == "segments" && !o.segments.empty()) return "--segments " + o.segments;
+    if (key == "max_solves" && !o.max_solves.empty()) return "--max-solves " + o.max_solves;
+    if (key == "time_limit" && !o.time_limit.empty()) return "--time-limit " + o.time_limit;
     return "case file " + c.source + ": [run] " + std::string(key) + " (with the command line's --solver)";
   });
 }

@@ -491,6 +491,7 @@ path::SolveSummary FemSolver::solve(const path::Control& c, Eigen::VectorXd& u) 
     const bool near_floor = ratio <= kNearFloor;
     if (near_floor && stalled >= 2) {
       sum.ok = true;
+      sum.flags |= path::kSolveLoosened;
       sum.message = "converged (residual at its roundoff floor)";
       u = x;
       return sum;
@@ -531,6 +532,7 @@ path::SolveSummary FemSolver::solve(const path::Control& c, Eigen::VectorXd& u) 
     if (!accepted) {
       if (near_floor) {
         sum.ok = true;
+        sum.flags |= path::kSolveLoosened;
         sum.message = "converged (residual at its roundoff floor)";
         u = x;
         return sum;

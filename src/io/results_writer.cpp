@@ -94,7 +94,7 @@ const std::vector<std::string>& curve_columns() {
   static const std::vector<std::string> cols = {
       "z_cs_m", "delta_c_m", "force_N", "force_equator_N", "gas_pressure_Pa", "overpressure_Pa",
       "volume_m3", "pole_curvature_per_m", "contact_radius_m", "pole_gap_m", "W_stretch_J", "W_bend_J",
-      "W_int_J", "W_gas_J", "W_surface_J", "ring_contact"};
+      "W_int_J", "W_gas_J", "W_surface_J", "ring_contact", "solve_flags"};
   return cols;
 }
 
@@ -106,7 +106,7 @@ std::vector<double> curve_row(const model::Model& m, const path::CurvePoint& p) 
           (m.fluid.PA + o.overpressure) * s.pressure(), o.overpressure * s.pressure(), o.volume * L * L * L,
           o.pole_curvature / L, o.contact_radius * L, o.pole_gap * L, o.W_stretch * s.energy(),
           o.W_bend * s.energy(), o.W_int * s.energy(), o.W_gas * s.energy(), o.W_surface * s.energy(),
-          o.ring_contact ? 1.0 : 0.0};
+          o.ring_contact ? 1.0 : 0.0, static_cast<double>(p.solve_flags)};
 }
 
 const std::vector<std::string>& measured_columns() {
@@ -175,6 +175,22 @@ void write_curve_csv(const std::string& path, const model::Model& m, const path:
   write_text_atomically(path, os.str());
 }
 
+nlohmann::json snapshots_metadata(const model::Model& m, const std::vector<path::Snapshot>& snaps,
+                                  const std::vector<std::string>& files) {
+  using nlohmann::json;
+  const double L = m.scales.length;
+  json a = json::array();
+  for (std::size_t k = 0; k < snaps.size(); ++k) {
+    const auto& s = snaps[k];
+    a.push_back({{"requested_delta_c_m", s.requested * L},
+                 {"delta_c_m", s.at * L},
+                 {"exact", s.exact},
+                 {"file", s.written && k < files.size() ? json(files[k]) : json(nullptr)},
+                 {"failure", s.failure.empty() ? json(nullptr) : json(finite_text(s.failure))}});
+  }
+  return a;
+}
+
 void write_profile_csv(const std::string& path, const model::Model& m, const path::Profile& p) {
   std::ostringstream os;
   os << "s0,r_m,z_m,tau_s_N_per_m,tau_phi_N_per_m,Pi_cantilever_Pa,Pi_substrate_Pa,"
@@ -223,6 +239,7 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
        {{"max_deformation_m", cs.run.max_deformation},
         {"points", cs.run.points},
         {"continuation", cs.run.continuation == model::ContinuationKind::Arclength ? "arclength" : "natural"}}}};
+  j["continuation_used"] = c.continuation == path::Continuation::Arclength ? "arclength" : "natural";
   j["dimensionless_groups"] = {{"kb_hat", m.groups.kb_hat},     {"PA_hat", m.groups.PA_hat},
                                {"gamma_hat", m.groups.gamma_hat}, {"W0_hat", m.groups.W0_hat},
                                {"A_hat", m.groups.A_hat},       {"deltaA_hat", m.groups.dA_hat}};
@@ -258,6 +275,20 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
   j["reason"] = finite_text(c.reason);
   j["solver"] = {{"name", info.solver}, {"settings", info.solver_settings},
                  {"solves", c.solves}, {"failed_solves", c.failed_solves}, {"seconds", info.seconds}};
+  int loosened = 0, retried = 0, rescued = 0;
+  for (const auto& p : c.points) {
+    loosened += (p.solve_flags & path::kSolveLoosened) != 0;
+    retried += (p.solve_flags & path::kSolveRetried) != 0;
+    rescued += (p.solve_flags & path::kSolveRescued) != 0;
+  }
+  j["solve_flags"] = {{"loosened_points", loosened}, {"retried_points", retried}, {"rescued_points", rescued},
+                      {"bits", "curve.csv solve_flags: 1 accepted above the nominal tolerance (inside the solver's "
+                               "acceptance band), 2 solved again from the last point after the predicted guess "
+                               "failed, 4 solved only by the solver's fallback mode; 0 a clean solve"}};
+  const auto bound = [](auto v) { return v > 0 ? json(v) : json(nullptr); };
+  j["budget"] = {{"max_solves", bound(cs.run.max_solves)}, {"time_limit_s", bound(cs.run.time_limit)},
+                 {"stopped_by", c.budget_stop == path::BudgetStop::None ? json(nullptr)
+                                                                        : json(path::budget_stop_name(c.budget_stop))}};
   return j;
 }
 

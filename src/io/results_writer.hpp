@@ -40,6 +40,10 @@ void write_curve_csv(const std::string& path, const model::Model& m, const path:
 std::vector<ExtraColumn> measured_extra_columns(const model::Model& m, const path::ForceCurve& c,
                                                 const model::MeasurementEffects& me);
 void write_profile_csv(const std::string& path, const model::Model& m, const path::Profile& p);
+/// metadata.json `snapshots`: per request, the Delta_C asked for and given [m], whether solved
+/// there exactly, the file written (files[k], for the written ones) and the failure, if any.
+nlohmann::json snapshots_metadata(const model::Model& m, const std::vector<path::Snapshot>& snaps,
+                                  const std::vector<std::string>& files);
 nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path::ForceCurve& c,
                         const RunInfo& info);
 /// Writes `text` to `path` through a temporary sibling renamed into place; on failure removes

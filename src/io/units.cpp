@@ -34,6 +34,7 @@ constexpr Unit kUnits[] = {
     {"N", Force, 1.0}, {"mN", Force, 1e-3}, {"uN", Force, 1e-6}, {"nN", Force, 1e-9},
     {"pN", Force, 1e-12},
     {"m^3/Pa", Compliance, 1.0}, {"um^3/Pa", Compliance, 1e-18}, {"um^3/kPa", Compliance, 1e-21},
+    {"s", Time, 1.0}, {"ms", Time, 1e-3}, {"min", Time, 60.0}, {"h", Time, 3600.0},
 };
 // clang-format on
 
@@ -47,6 +48,7 @@ std::string_view si_name(Dimension d) {
   case Dimension::Force: return "newtons";
   case Dimension::Dimensionless: return "";
   case Dimension::Compliance: return "m^3/Pa";
+  case Dimension::Time: return "seconds";
   }
   return "";
 }
@@ -114,6 +116,7 @@ std::string_view dimension_name(Dimension d) {
   case Dimension::Force: return "a force";
   case Dimension::Dimensionless: return "a dimensionless number";
   case Dimension::Compliance: return "a volume compliance";
+  case Dimension::Time: return "a time";
   }
   return "a quantity";
 }

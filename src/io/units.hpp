@@ -15,6 +15,7 @@ enum class Dimension {
   Force,         ///< N
   Dimensionless, ///< a bare number
   Compliance,    ///< m^3/Pa (a volume per pressure: the drainage compliance of docs/effects.md)
+  Time,          ///< s (the run's time budget)
 };
 
 /// How messages name a dimension, e.g. "a length".

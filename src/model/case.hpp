@@ -60,6 +60,8 @@ struct RunSpec {
   double tolerance = 1e-8;      ///< relative tolerance of the segment integration
   int segments = 0;             ///< 0: chosen from the groups
   std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (the reader puts 4 evenly spaced ones when the key is absent; empty: none)
+  int max_solves = 0;           ///< budget of equilibrium solves of the path following; 0: none
+  double time_limit = 0.0;      ///< budget of wall time of the path following [s]; 0: none
 };
 
 /// [effects]: what the base model leaves out, each key absent = off = the base model exactly

@@ -12,12 +12,13 @@ namespace {
 /// One continuation run: keeps the solver, settings and bookkeeping together.
 class Tracer {
  public:
-  Tracer(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s)
-      : solver_(solver), m_(m), s_(s) {}
+  Tracer(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s, RunBudget& budget)
+      : solver_(solver), m_(m), s_(s), budget_(budget) {}
 
   ForceCurve run();
 
  private:
+  void follow();
   bool solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                 std::string& why);
   bool acceptable(const Observables& o, std::string& why) const;
@@ -52,6 +53,7 @@ class Tracer {
   EquilibriumSolver& solver_;
   const model::Model& m_;
   const PathSettings& s_;
+  RunBudget& budget_;      ///< shared with the wall homotopy's tracer of the symmetric arrangement
   ForceCurve curve_;
   double max_slope_ = 0.0; ///< largest dF/dDelta_C of an interval so far (buckling criterion)
   CurveEvent candidate_;   ///< slope drop awaiting confirmation by a ring contact
@@ -102,11 +104,17 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
       if (std::abs(c1 - c2) > 1e-14) u += (history[0]->u - history[1]->u) * ((c.value - c1) / (c1 - c2));
     }
   }
+  if (!budget_.take()) {
+    why = budget_.reason();
+    return false;
+  }
   ++curve_.solves;
   SolveSummary sum = solver_.solve(c, u);
+  unsigned retried = 0;
   if (!sum.ok && !history.empty()) { // retry from the last point itself
     u = history[0]->u;
     sum = solver_.solve(c, u);
+    retried = kSolveRetried;
   }
   if (!sum.ok) {
     ++curve_.failed_solves;
@@ -129,6 +137,7 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
   }
   out.u = u;
   out.control = c.kind;
+  out.solve_flags = sum.flags | retried;
   return true;
 }
 
@@ -377,7 +386,7 @@ bool Tracer::approach_by_wall_homotopy() {
   PathSettings ps0 = s_;
   ps0.solver_for = nullptr;
   ps0.progress = nullptr;
-  Tracer t0(*s0, m0, ps0);
+  Tracer t0(*s0, m0, ps0, budget_);
   std::vector<CurvePoint> approach0;
   if (!t0.approach_adhesive(approach0) || t0.curve_.points.empty()) {
     curve_.reason = "wall homotopy: the symmetric arrangement did not reach contact: " + t0.curve_.reason;
@@ -397,6 +406,10 @@ bool Tracer::approach_by_wall_homotopy() {
     EquilibriumSolver& solver = st ? *st : solver_;
     Eigen::VectorXd u = state.u;
     solver.shift_cantilever(u, mt.cantilever.apex_offset() - offset);
+    if (!budget_.take()) {
+      curve_.reason = budget_.reason();
+      return false;
+    }
     ++curve_.solves;
     const SolveSummary sum = solver.solve({ControlKind::PoleHeight, z_pole}, u);
     if (s_.log) s_.log("wall homotopy t = " + std::to_string(tn) + ": " + (sum.ok ? "ok" : sum.message));
@@ -484,6 +497,18 @@ bool Tracer::approach_repulsive(std::vector<CurvePoint>& approach) {
 }
 
 ForceCurve Tracer::run() {
+  curve_.continuation = s_.continuation;
+  follow();
+  // A spent budget makes every later solve fail at once, whatever stage the run was in: the
+  // stage's own reason would blame the physics.
+  if (!curve_.complete && budget_.stop() != BudgetStop::None) {
+    curve_.budget_stop = budget_.stop();
+    curve_.reason = budget_.reason() + "; " + std::to_string(curve_.points.size()) + " points kept";
+  }
+  return curve_;
+}
+
+void Tracer::follow() {
   std::string why;
   std::vector<CurvePoint> approach;
   const bool ok = m_.cantilever.potential.kind == model::PotentialKind::AttractiveRepulsive
@@ -493,10 +518,10 @@ ForceCurve Tracer::run() {
   approach.erase(std::remove_if(approach.begin(), approach.end(), [](const CurvePoint& p) { return p.delta_c >= 0; }),
                  approach.end());
   curve_.approach = std::move(approach);
-  if (!ok) return curve_;
+  if (!ok) return;
   if (s_.continuation == Continuation::Arclength) {
     run_arclength_branch();
-    return curve_;
+    return;
   }
   const double target = s_.max_deformation / std::max(1, s_.points - 1);
   double h = target;
@@ -506,7 +531,7 @@ ForceCurve Tracer::run() {
   size_t stall_mark = 0;    // index and Delta_C at the last check for progress
   double stall_dc = curve_.points.back().delta_c;
   for (int step = 0; step < max_steps; ++step) {
-    if (stalled(stall_mark, stall_dc, target, "steps")) return curve_;
+    if (stalled(stall_mark, stall_dc, target, "steps")) return;
     const CurvePoint& last = curve_.points.back();
     const CurvePoint* prev = curve_.points.size() > 1 ? &curve_.points[curve_.points.size() - 2] : nullptr;
     if (prev == nullptr && !curve_.approach.empty()) prev = &curve_.approach.back();
@@ -526,20 +551,20 @@ ForceCurve Tracer::run() {
       if (!ok) {
         curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(last.delta_c) + " (pole-height and "
                         "cantilever-position steps failed): " + why;
-        return curve_;
+        return;
       }
     }
     const double achieved = (curve_.z_cs_zero - p.obs.z_cs) - last.delta_c;
-    if (finish_at_max_deformation(p, last)) return curve_;
+    if (finish_at_max_deformation(p, last)) return;
     record_contact(std::move(p));
-    if (reached_max_force()) return curve_;
+    if (reached_max_force()) return;
     // aim the next pole-height step at a change of Delta_C of `target`
     if (dz > 0.0 && achieved > 0.0) h = std::clamp(dz * target / achieved, 0.5 * dz, 2.0 * dz);
     else if (dz > 0.0) h = 1.5 * dz;
     h = std::min(h, 50.0 * target);
   }
   curve_.reason = "step limit reached before max_deformation";
-  return curve_;
+  return;
 }
 
 bool Tracer::run_arclength_branch() {
@@ -619,31 +644,42 @@ bool Tracer::run_arclength_branch() {
 } // namespace
 
 ForceCurve trace_curve(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s) {
-  Tracer t(solver, m, s);
+  RunBudget budget(s.budget);
+  Tracer t(solver, m, s, budget);
   return t.run();
 }
 
-std::vector<std::pair<double, Profile>> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
-                                                          const std::vector<double>& delta_c) {
-  std::vector<std::pair<double, Profile>> out;
+std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
+                                        const std::vector<double>& delta_c, bool solve) {
+  std::vector<Snapshot> out;
+  if (curve.points.empty()) return out;
   for (double d : delta_c) {
-    if (curve.points.empty()) break;
+    Snapshot snap;
+    snap.requested = snap.at = d;
     // nearest point with a smaller deformation
     size_t best = 0;
     for (size_t i = 0; i < curve.points.size(); ++i)
       if (curve.points[i].delta_c <= d + 1e-12) best = i;
     Eigen::VectorXd u = curve.points[best].u;
-    double at = d;
-    const Control c{ControlKind::CantileverPosition, curve.z_cs_zero - d};
-    if (std::abs(curve.points[best].delta_c - d) > 1e-12 && !solver.solve(c, u).ok) {
-      // no exact solve there: the nearest point of the curve, under its own Delta_C
+    snap.exact = std::abs(curve.points[best].delta_c - d) <= 1e-12;
+    if (!snap.exact && solve) {
+      const SolveSummary sum = solver.solve({ControlKind::CantileverPosition, curve.z_cs_zero - d}, u);
+      snap.exact = sum.ok;
+      if (!sum.ok) snap.failure = "no equilibrium at the requested Delta_C: " + sum.message;
+    } else if (!snap.exact) {
+      snap.failure = "not solved: the curve stopped on its budget";
+    }
+    if (!snap.exact) { // the nearest point of the curve, under its own Delta_C
       u = curve.points[best].u;
-      at = curve.points[best].delta_c;
+      snap.at = curve.points[best].delta_c;
     }
     try {
-      out.emplace_back(at, solver.profile(u));
-    } catch (const std::exception&) {
+      snap.profile = solver.profile(u);
+      snap.written = true;
+    } catch (const std::exception& e) {
+      snap.failure += std::string(snap.failure.empty() ? "" : "; ") + "no profile: " + e.what();
     }
+    out.push_back(std::move(snap));
   }
   return out;
 }

@@ -20,6 +20,7 @@
 #include <vector>
 #include "model/model.hpp"
 #include "path/equilibrium_solver.hpp"
+#include "path/run_budget.hpp"
 #include "path/wall_homotopy.hpp"
 
 namespace afm::path {
@@ -42,12 +43,17 @@ struct PathSettings {
   SolverFactory solver_for;
   /// One line per solve (phase, control, outcome), for `afmshell curve --verbose`.
   std::function<void(const std::string&)> log;
+  /// Solves, wall time and a cancellation flag ([run] max_solves / time_limit, --max-solves /
+  /// --time-limit): spent, the curve ends incomplete with the points so far and
+  /// ForceCurve::budget_stop naming it.
+  BudgetLimits budget;
 };
 
 struct CurvePoint {
   Observables obs;
   double delta_c = 0.0;   ///< Delta_C^ of eqn (7)
   ControlKind control = ControlKind::PoleHeight;
+  unsigned solve_flags = 0; ///< SolveFlag bits of the solve that gave this point
   Eigen::VectorXd u;
 };
 
@@ -69,14 +75,27 @@ struct ForceCurve {
   std::vector<double> limit_points;  ///< Delta_C^ where z_cs reversed (folds in z_cs, where the
                                      ///< Jacobian under z_cs control is singular)
   int solves = 0, failed_solves = 0;
+  Continuation continuation = Continuation::Natural; ///< how the contact branch was followed
+  BudgetStop budget_stop = BudgetStop::None;         ///< the budget that ended the curve, if one did
 };
 
 ForceCurve trace_curve(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s);
 
+/// A shape asked for at Delta_C^ = requested.
+struct Snapshot {
+  double requested = 0.0;
+  double at = 0.0;        ///< Delta_C^ of the shape given (requested, or the nearest point's own)
+  bool exact = false;     ///< solved at exactly `requested` (or a curve point lies there)
+  bool written = false;   ///< `profile` holds a shape
+  std::string failure;    ///< why the exact solve or the profile failed ("" when neither did)
+  Profile profile;
+};
+
 /// Shapes at the requested Delta_C^ values, each solved at exactly that cantilever position
-/// from the nearest point of the curve; where that solve fails, the nearest point's own shape,
-/// returned with its own Delta_C^.
-std::vector<std::pair<double, Profile>> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
-                                                          const std::vector<double>& delta_c);
+/// from the nearest point of the curve (with `solve` false, no solve: the nearest point's);
+/// where that solve fails, the nearest point's own shape with its own Delta_C^ and the failure
+/// said. One entry per request (none when the curve has no point).
+std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
+                                        const std::vector<double>& delta_c, bool solve = true);
 
 } // namespace afm::path

@@ -60,8 +60,20 @@ class Linearisation {
   virtual Eigen::VectorXd solve(const Eigen::VectorXd& r) const = 0;
 };
 
+/// How an accepted solve got there, a sum of these bits (curve.csv `solve_flags`; 0: a clean
+/// solve at the nominal tolerance from the predicted guess).
+enum SolveFlag : unsigned {
+  kSolveLoosened = 1, ///< accepted with its residual above the nominal tolerance, inside the
+                      ///< solver's acceptance band (shooting: <= 10 fnormtol after KINSOL
+                      ///< stalled; FEM: at the residual's roundoff floor)
+  kSolveRetried = 2,  ///< the predicted guess failed; solved again from the last point itself
+  kSolveRescued = 4,  ///< solved only by the solver's fallback mode (multiple shooting: residuals
+                      ///< from Jacobian passes)
+};
+
 struct SolveSummary {
   bool ok = false;
+  unsigned flags = 0; ///< SolveFlag bits of an accepted solve
   std::string message;
   int iterations = 0;
   double residual = 0;

@@ -178,14 +178,15 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
           : fnorm;
   out.residual = rmax;
   // KINSOL can stop with "step too small" or a failed line search at a point whose residual
-  // already meets the tolerance within a factor 10 (a start that was converged to begin
+  // already meets the tolerance within accept_factor (a start that was converged to begin
   // with, or a residual at the integration noise floor): accept it.
   const bool stalled_converged =
       (flag == KIN_LINESEARCH_NONCONV || flag == KIN_STEP_LT_STPTOL || flag == KIN_MAXITER_REACHED);
-  out.ok = (flag >= 0 || stalled_converged) && std::isfinite(rmax) && rmax <= 10.0 * s.fnormtol && sol.allFinite();
+  out.ok = (flag >= 0 || stalled_converged) && std::isfinite(rmax) && rmax <= s.accept_factor * s.fnormtol && sol.allFinite();
   if (out.ok) {
     x = sol;
     out.message = "converged";
+    if (rmax > s.fnormtol) out.flags |= path::kSolveLoosened;
   } else {
     out.message = "KINSOL flag " + std::to_string(flag) + " after " + std::to_string(iters) +
                   " iterations, scaled residual " + fmt(rmax) +

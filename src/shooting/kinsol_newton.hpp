@@ -21,6 +21,10 @@ namespace afm::shooting {
 
 struct NewtonSettings {
   double fnormtol = 1e-9;   ///< max-norm of the scaled residual at convergence
+  /// A KINSOL that stops short (line search failed, step too small, iteration limit) is still
+  /// accepted where the residual is within this factor of fnormtol (the solve's flags then say
+  /// path::kSolveLoosened): a start already converged, or a residual at the integration noise.
+  double accept_factor = 10.0;
   double scsteptol = 1e-14; ///< smallest scaled step
   int max_iterations = 40;
   double max_newton_step = 1e4;

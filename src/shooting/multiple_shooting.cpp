@@ -360,6 +360,7 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     ns.reuse_jacobian = false;
     s = kinsol_solve(accurate, x, ns, fz, &work_);
     s.iterations += fast_iterations;
+    if (s.ok) s.flags |= path::kSolveRescued;
     if (s.ok && !always_accurate_) {
       ++work_.accurate_rescues;
       if (work_.accurate_rescues >= set_.accurate_after_rescues) always_accurate_ = true;

@@ -94,6 +94,7 @@ SimulatedCurve simulate(const model::Case& c, const SimulateOptions& o) {
   path::PathSettings ps = path_settings(c, m);
   if (o.progress) ps.progress = [&](double f, const path::Observables&) { o.progress(f); };
   if (o.log) ps.log = o.log;
+  ps.budget.cancel = o.cancel;
   const auto t0 = std::chrono::steady_clock::now();
   out.curve = path::trace_curve(*solver, m, ps);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

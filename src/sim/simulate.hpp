@@ -1,6 +1,7 @@
 #pragma once
 // One force-deformation curve of a case, traced as `afmshell curve` traces it and handed back
 // in SI: the building block of the fit, the estimators' tests, the sweeps and the diagnosis.
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -20,6 +21,9 @@ struct SimulateOptions {
   /// Case keys whose derivatives dF/dkey at fixed Delta_C are wanted along the contact branch
   /// (sim/curve_derivatives.hpp); a one-wall key on a symmetric case traces pole to pole.
   std::vector<std::string> derivatives;
+  /// Set to true by another thread to stop the curve at its next solve (a sweep or a fit that
+  /// gives up, Python's interrupt): the curve comes back incomplete with the points so far.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct SimulatedCurve {

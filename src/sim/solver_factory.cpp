@@ -30,6 +30,9 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
   settings = {{"integrator", s.integrator}, {"rtol", s.rtol}, {"pole_start_s0", s.eps},
               {"segments", solver->nodes().size() - 1}, {"unknowns", solver->n_unknowns()},
               {"newton_fnormtol", solver->newton_settings().fnormtol},
+              {"newton_accept_residual", solver->newton_settings().accept_factor * solver->newton_settings().fnormtol},
+              // CVODES integrates the residual passes tighter than the Jacobian passes; Odeint at rtol
+              {"residual_pass_rtol", s.integrator == "cvodes" ? s.rtol * s.residual_tolerance_ratio : s.rtol},
               {"newton_reuse_jacobian", solver->newton_settings().reuse_jacobian}};
   return solver;
 }
@@ -63,6 +66,8 @@ path::PathSettings path_settings(const model::Case& c, const model::Model& m) {
   ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
                                                                              : path::Continuation::Natural;
   ps.solver_for = homotopy_solvers(c);
+  ps.budget.max_solves = c.run.max_solves;
+  ps.budget.time_limit = c.run.time_limit;
   return ps;
 }
 

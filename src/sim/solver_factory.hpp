@@ -24,8 +24,9 @@ std::unique_ptr<path::EquilibriumSolver> make_solver(const model::Model& m, cons
 std::unique_ptr<path::EquilibriumSolver> make_solver_like(const model::Model& m, const model::Case& c,
                                                           const path::EquilibriumSolver& layout);
 
-/// The path following a case's [run] asks for: max_deformation, max_force, points and
-/// continuation in the model's units, and the wall homotopy's solvers; no callbacks.
+/// The path following a case's [run] asks for: max_deformation, max_force, points,
+/// continuation and the budget (max_solves, time_limit) in the model's units, and the wall
+/// homotopy's solvers; no callbacks, no cancellation flag.
 path::PathSettings path_settings(const model::Case& c, const model::Model& m);
 
 /// Solvers for the wall homotopy's blended models (path/wall_homotopy.hpp), with the case's
