@@ -189,7 +189,6 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
 
   if (o.noise) d.noise_N = *o.noise, d.noise_source = "--noise";
   else if (data.noise) d.noise_N = *data.noise, d.noise_source = "baseline (import)";
-  else if (baseline.size() >= 5) d.noise_N = *difference_noise(baseline), d.noise_source = "rows before contact (first differences)";
 
   // 1. where: the base fit on the trusted part, its prediction of the rest.
   FitOptions fo;
@@ -237,14 +236,30 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     return d;
   }
   std::vector<double> base_res(data.delta_c.size(), 0.0);
-  std::vector<double> resid_fitted;
-  for (std::size_t i = 0; i < data.delta_c.size(); ++i)
-    if (d.base.fitted_row[i] && d.base.model[i]) resid_fitted.push_back(data.force[i] - *d.base.model[i]);
   if (d.noise_source.empty()) {
-    d.noise_N = difference_noise(resid_fitted).value_or(d.base.stats.rms);
-    d.noise_source = "residual of the base fit (first differences)";
+    std::vector<double> xr, rr;
+    for (std::size_t i = 0; i < data.delta_c.size(); ++i)
+      if (data.delta_c[i] >= 0 && d.base.fitted_row[i] && d.base.model[i])
+        xr.push_back(data.delta_c[i]), rr.push_back(data.force[i] - *d.base.model[i]);
+    const NoiseEstimate ne = pooled_noise(baseline, xr, rr);
+    if (ne.sigma) {
+      d.noise_N = *ne.sigma;
+      d.noise_source = "pooled: " + std::to_string(ne.baseline_terms) + " first differences before contact, " +
+                       std::to_string(ne.residual_terms) + " base-fit residuals against their neighbours" +
+                       (ne.clipped ? ", " + std::to_string(ne.clipped) + " terms above 4 sigma left out" : "");
+    } else {
+      d.noise_N = d.base.stats.rms;
+      d.noise_source = "rms of the base fit (too few rows for a pooled estimate)";
+    }
   }
   const double s2 = d.noise_N * d.noise_N;
+  auto structure_left = [&](const FitResult& f) {
+    std::vector<double> x, r;
+    for (std::size_t i = 0; i < data.delta_c.size(); ++i)
+      if (f.fitted_row[i] && f.model[i]) x.push_back(data.delta_c[i]), r.push_back(data.force[i] - *f.model[i]);
+    return lack_of_fit(x, r, d.noise_N).p;
+  };
+  d.base_lack_of_fit_p = structure_left(d.base);
   const int n = d.base.stats.n;
   d.base_chi2_dof = d.base.stats.rss / s2 / std::max(1, n - d.base.stats.k);
 
@@ -334,6 +349,7 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     r.lrt = (d.base.stats.rss - fr.stats.rss) / s2;
     r.lrt_p = r.lrt > 0 ? gsl_cdf_chisq_Q(r.lrt, std::max(pk, 1)) : 1.0;
     r.chi2_dof = fr.stats.rss / s2 / std::max(1, fr.stats.n - fr.stats.k);
+    r.lack_of_fit_p = structure_left(fr);
     const std::vector<double> after = gap_residual(fr.model);
     r.rms_after_N = rms_of(after), r.max_after_N = max_abs(after);
     r.model = fr.model;
@@ -370,27 +386,35 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
       best = &r;
       break;
     }
-  constexpr double kFloor = 1.69; // chi^2/dof of a residual within 1.3x the noise floor
-  char buf[320];
+  constexpr double kFloor = 1.69;    // chi^2/dof of a residual within 1.3x the noise floor
+  constexpr double kStructure = 0.01; // lack-of-fit p below which a smooth discrepancy is left
+  char buf[360];
   if (!best) {
-    if (d.base_chi2_dof <= kFloor) {
+    if (d.base_chi2_dof <= kFloor && d.base_lack_of_fit_p >= kStructure) {
       d.verdict = "none";
-      std::snprintf(buf, sizeof buf, "the base model fits to the noise floor (chi^2/dof = %.2f) and no candidate "
-                    "improves it significantly (LRT p < %.2g)", d.base_chi2_dof, alpha);
+      std::snprintf(buf, sizeof buf, "the base model fits to the noise floor (chi^2/dof = %.2f, no smooth "
+                    "discrepancy left: lack-of-fit p = %.2g) and no candidate improves it significantly (LRT p < %.2g)",
+                    d.base_chi2_dof, d.base_lack_of_fit_p, alpha);
     } else {
       d.verdict = "unexplained";
-      std::snprintf(buf, sizeof buf, "the base fit leaves chi^2/dof = %.2f and no plausible candidate improves it "
-                    "significantly", d.base_chi2_dof);
+      std::snprintf(buf, sizeof buf, "the base fit leaves chi^2/dof = %.2f (lack-of-fit p = %.2g) and no plausible "
+                    "candidate improves it significantly", d.base_chi2_dof, d.base_lack_of_fit_p);
     }
-  } else if (best->chi2_dof <= kFloor) {
+  } else if (best->chi2_dof <= kFloor && best->lack_of_fit_p >= kStructure) {
     d.verdict = best->effect;
-    std::snprintf(buf, sizeof buf, "%s brings chi^2/dof from %.2f to %.2f (LRT p = %.2g, delta AIC = %.1f)%s",
-                  best->effect.c_str(), d.base_chi2_dof, best->chi2_dof, best->lrt_p, best->delta_aic,
+    std::snprintf(buf, sizeof buf, "%s brings chi^2/dof from %.2f to %.2f (LRT p = %.2g, delta AIC = %.1f) and leaves "
+                  "no smooth discrepancy (lack-of-fit p = %.2g)%s",
+                  best->effect.c_str(), d.base_chi2_dof, best->chi2_dof, best->lrt_p, best->delta_aic, best->lack_of_fit_p,
                   best->separable ? "" : "; not separable from the base parameters on this curve");
   } else {
     d.verdict = "unexplained";
-    std::snprintf(buf, sizeof buf, "the best candidate (%s) leaves chi^2/dof = %.2f, above 1.69 (1.3x the noise floor)",
-                  best->effect.c_str(), best->chi2_dof);
+    if (best->chi2_dof > kFloor)
+      std::snprintf(buf, sizeof buf, "the best candidate (%s) leaves chi^2/dof = %.2f, above 1.69 (1.3x the noise floor)",
+                    best->effect.c_str(), best->chi2_dof);
+    else
+      std::snprintf(buf, sizeof buf, "the best candidate (%s) reaches chi^2/dof = %.2f but leaves a smooth discrepancy "
+                    "(lack-of-fit p = %.2g < %.2g): it does not explain the gap", best->effect.c_str(), best->chi2_dof,
+                    best->lack_of_fit_p, kStructure);
   }
   d.verdict_reason = buf;
   // candidates that fit equally well as the top one

@@ -3,9 +3,9 @@
 // measured curve departs from the base model, which effect of the library (model/effects.hpp)
 // explains it, and how far the gap shrinks once that effect is added.
 //
-//   noise floor   sigma: --noise, else the data's baseline noise (instrument files), else the
-//                 rows before contact (rms of first differences / sqrt 2), else the same on the
-//                 residual of the base fit;
+//   noise floor   sigma: --noise, else the data's baseline noise (instrument files), else
+//                 pooled from the rows before contact (first differences) and the base fit's
+//                 residual on the contact rows (pooled_noise);
 //   where         the base fit on the trusted part (Delta_C <= trusted_fraction x the largest
 //                 Delta_C, and before the start curve's first buckle), its prediction of the
 //                 rest; the onset is the hinge change point of r_i / sigma;
@@ -27,6 +27,27 @@ namespace afm::analysis {
 /// sigma of white noise on a smooth signal: rms of first differences / sqrt(2). nullopt for
 /// fewer than 3 values.
 std::optional<double> difference_noise(const std::vector<double>& values);
+
+/// The noise floor pooled from the rows before contact (first differences) and the residual
+/// r_i at x_i of the fit over the contact rows (each row against the line through its
+/// neighbours), so that every row of the curve counts, not the few before contact.
+struct NoiseEstimate {
+  std::optional<double> sigma; ///< nullopt with fewer than 4 terms
+  int baseline_terms = 0, residual_terms = 0, clipped = 0;
+};
+NoiseEstimate pooled_noise(const std::vector<double>& baseline, const std::vector<double>& x,
+                           const std::vector<double>& r);
+
+/// Structure left in a residual r_i at x_i of noise sigma: the drop of chi^2 when a polynomial
+/// of `degree` (Legendre basis over the rows' range) is fitted to r / sigma, and its p-value
+/// against chi^2(degree + 1), the law of that drop when r is white noise. A small p says the
+/// model leaves a smooth discrepancy: it does not explain the curve.
+struct LackOfFit {
+  bool tested = false; ///< false with fewer than 2 (degree + 1) rows
+  int degree = 3;
+  double delta_chi2 = 0, p = 1;
+};
+LackOfFit lack_of_fit(const std::vector<double>& x, const std::vector<double>& r, double sigma, int degree = 3);
 
 /// The hinge change point of standardised residuals z_i at positions x_i (ascending):
 /// z = 0 before x_k, z = b (x - x_k) after, fitted by least squares for every k.
@@ -62,6 +83,7 @@ struct CandidateResult {
   double delta_aic = 0, delta_bic = 0, lrt = 0, lrt_p = 1;
   double rms_before_N = 0, rms_after_N = 0, max_before_N = 0, max_after_N = 0;
   double chi2_dof = 0;
+  double lack_of_fit_p = 1;             ///< structure left in its residual (lack_of_fit)
   bool separable = true, plausible = true;
   std::string confounded_with;          ///< a base key or another candidate
   std::vector<std::optional<double>> model; ///< at every data row
@@ -74,6 +96,7 @@ struct Diagnosis {
   double noise_N = 0;
   std::string noise_source;
   double base_chi2_dof = 0;
+  double base_lack_of_fit_p = 1;        ///< structure left in the base fit's residual
   ChangePoint change;
   std::array<double, 2> gap_range_m{};
   std::string regime, region;

@@ -34,6 +34,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
   j["noise_floor_N"] = finite(d.noise_N);
   j["noise_source"] = d.noise_source;
   j["base_chi2_dof"] = finite(d.base_chi2_dof);
+  j["base_lack_of_fit_p"] = finite(d.base_lack_of_fit_p);
   j["gap"] = {{"onset_m", d.change.found ? finite(d.change.onset) : nlohmann::json(nullptr)},
               {"onset_interval_m", d.change.found ? nlohmann::json{d.change.lo, d.change.hi} : nlohmann::json(nullptr)},
               {"change_point_delta_chi2", finite(d.change.delta_chi2)},
@@ -51,6 +52,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
       e["lrt"] = finite(r.lrt);
       e["lrt_p"] = finite(r.lrt_p);
       e["chi2_dof"] = finite(r.chi2_dof);
+      e["lack_of_fit_p"] = finite(r.lack_of_fit_p);
       e["rms_before_N"] = finite(r.rms_before_N);
       e["rms_after_N"] = finite(r.rms_after_N);
       e["max_before_N"] = finite(r.max_before_N);
@@ -84,7 +86,7 @@ std::string diagnosis_markdown(const Diagnosis& d) {
     s << "\n";
   }
   s << "Noise floor " << g(d.noise_N) << " N (" << d.noise_source << "); base fit chi^2/dof = " << g(d.base_chi2_dof, "%.3f")
-    << ".\n\n";
+    << ", lack-of-fit p = " << g(d.base_lack_of_fit_p, "%.2g") << " (a cubic fitted to the residual; small: a smooth discrepancy is left).\n\n";
   if (d.change.found)
     s << "Where: the trusted fit's prediction departs from the data at Delta_C = " << g(d.change.onset * 1e9, "%.1f") << " nm ("
       << g(d.change.lo * 1e9, "%.1f") << " - " << g(d.change.hi * 1e9, "%.1f") << " nm), regime: " << d.regime << ".\n\n";
@@ -92,8 +94,8 @@ std::string diagnosis_markdown(const Diagnosis& d) {
     s << "Where: no significant change point in the trusted fit's residual (Delta chi^2 = " << g(d.change.delta_chi2, "%.1f")
       << " below " << g(d.change.threshold, "%.1f") << ").\n\n";
   s << "![diagnosis](diagnosis.png)\n\n";
-  s << "| effect | kind | status | delta AIC | delta BIC | LRT p | chi2/dof | rms after / noise | separable | parameters |\n"
-       "|---|---|---|---|---|---|---|---|---|---|\n";
+  s << "| effect | kind | status | delta AIC | delta BIC | LRT p | chi2/dof | lack-of-fit p | rms after / noise | separable | parameters |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CandidateResult& r : d.ranking) {
     std::string params;
     for (auto it = r.parameters.begin(); it != r.parameters.end(); ++it)
@@ -101,7 +103,8 @@ std::string diagnosis_markdown(const Diagnosis& d) {
     const bool done = r.status != "skipped" && r.status != "failed" && !r.model.empty();
     s << "| " << r.effect << " | " << r.kind << " | " << r.status << " | " << (done ? g(r.delta_aic, "%.1f") : "-") << " | "
       << (done ? g(r.delta_bic, "%.1f") : "-") << " | " << (done ? g(r.lrt_p, "%.2g") : "-") << " | "
-      << (done ? g(r.chi2_dof, "%.2f") : "-") << " | " << (done ? g(r.rms_after_N / d.noise_N, "%.2f") : "-") << " | "
+      << (done ? g(r.chi2_dof, "%.2f") : "-") << " | " << (done ? g(r.lack_of_fit_p, "%.2g") : "-") << " | "
+      << (done ? g(r.rms_after_N / d.noise_N, "%.2f") : "-") << " | "
       << (done ? (r.separable ? "yes" : "no (" + r.confounded_with + ")") : "-") << " | " << (done ? params : r.reason) << " |\n";
   }
   if (!d.notes.empty()) {
