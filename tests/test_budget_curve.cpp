@@ -215,3 +215,34 @@ TEST(BudgetCurve, CrosscheckFollowsTheCaseContinuation) {
   EXPECT_EQ(j["run"]["continuation"], "arclength") << j.dump();
   EXPECT_NE(out.find("arclength continuation"), std::string::npos) << out;
 }
+
+TEST(BudgetCurve, TimeLimitAndInterruptWriteTheCurveSoFar) {
+  // 2000 points: tens of seconds, far beyond either stop.
+  std::string body = kCase;
+  body.replace(body.find("points = 5"), 10, "points = 2000");
+  const std::string p = dir() + "/long.toml";
+  std::ofstream(p) << body;
+  std::string out;
+  const std::string timed = dir() + "/timed";
+  EXPECT_EQ(testcases::run_afmshell("curve " + p + " --time-limit \"0.5 s\" --no-plot -q --out " + timed, dir(), out), 3)
+      << out;
+  auto meta = nlohmann::json::parse(testcases::slurp(timed + "/metadata.json"));
+  EXPECT_EQ(meta["budget"]["stopped_by"], "time_limit");
+  EXPECT_DOUBLE_EQ(meta["budget"]["time_limit_s"].get<double>(), 0.5);
+  EXPECT_LT(meta["points"].get<int>(), 2000);
+  EXPECT_LT(meta["solver"]["seconds"].get<double>(), 5.0);
+  EXPECT_NE(out.find("time_limit = 0.5 s"), std::string::npos) << out;
+  // SIGINT during the path following: the curve so far, marked stopped, exit code 3.
+  const std::string killed = dir() + "/interrupted";
+  const std::string cmd = std::string(AFM_BINARY) + " curve " + p + " --no-plot -q --out " + killed + " > " + dir() +
+                          "/int.log 2>&1 & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  const int st = std::system(("sh -c '" + cmd + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 3) << testcases::slurp(dir() + "/int.log");
+  meta = nlohmann::json::parse(testcases::slurp(killed + "/metadata.json"));
+  EXPECT_EQ(meta["status"], "stopped");
+  EXPECT_EQ(meta["budget"]["stopped_by"], "cancelled");
+  EXPECT_NE(meta["reason"].get<std::string>().find("interrupted"), std::string::npos);
+  const std::string csv = testcases::slurp(killed + "/curve.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n') - 1, meta["points"].get<long>());
+}

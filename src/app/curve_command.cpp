@@ -1,7 +1,9 @@
 // `afmshell curve`: trace one force-deformation curve and write it in SI units.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -44,6 +46,35 @@ struct CurveOptions {
 
 const std::vector<std::string> kOwned{"curve.csv", "asymptotes.csv", "metadata.json", "shapes", "curve.png",
                                       "shapes.png"};
+
+/// Set by SIGINT / SIGTERM during the path following: the curve stops at its next solve and
+/// what it has is written (a second signal ends the process: the handlers reset themselves).
+std::atomic<bool> interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+extern "C" void on_interrupt(int) { interrupted.store(true); }
+
+/// Catches SIGINT and SIGTERM while it lives.
+class InterruptScope {
+ public:
+  InterruptScope() {
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~InterruptScope() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
 
 std::string nm_label(double meters) {
   char buf[64];
@@ -126,12 +157,19 @@ int run_curve(CurveOptions o) {
                 c.name.c_str(), m.groups.kb_hat, m.groups.PA_hat, m.groups.W0_hat, solver->name().c_str(),
                 settings["unknowns"].get<int>());
   const auto t0 = std::chrono::steady_clock::now();
-  const path::ForceCurve curve = path::trace_curve(*solver, m, ps);
+  ps.budget.cancel = &interrupted;
+  auto interrupts = std::make_unique<InterruptScope>();
+  path::ForceCurve curve = path::trace_curve(*solver, m, ps);
+  if (curve.budget_stop == path::BudgetStop::Cancelled)
+    curve.reason = "interrupted (SIGINT or SIGTERM) after " + std::to_string(curve.solves) + " solves; " +
+                   std::to_string(curve.points.size()) + " points kept";
 
   watchdog->beat();
   std::vector<io::ExtraColumn> extra;
   std::string derivative_error;
-  if (!dkeys.empty() && !curve.points.empty()) {
+  if (!dkeys.empty() && curve.budget_stop == path::BudgetStop::Cancelled) {
+    derivative_error = "not computed: the run was interrupted";
+  } else if (!dkeys.empty() && !curve.points.empty()) {
     try {
       const sim::CurveDerivatives d = sim::curve_derivatives(c, *solver, curve, dkeys);
       for (std::size_t k = 0; k < dkeys.size(); ++k) extra.push_back({"dF_d" + dkeys[k], d.dforce[k]});
@@ -148,6 +186,7 @@ int run_curve(CurveOptions o) {
   const auto profiles =
       path::snapshot_profiles(*solver, curve, snaps_hat, curve.budget_stop == path::BudgetStop::None);
   watchdog.reset(); // the solves are done: from here on nothing may remove the staged run
+  interrupts.reset(); // and a signal ends the process as it would have without afmshell
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   io::write_curve_csv(folder.path("curve.csv"), m, curve, extra);
