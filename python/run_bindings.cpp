@@ -1,8 +1,9 @@
 // afmshell.curve, import_file, estimate, fit: the library's runs as the commands of the same
 // name run them (src/app/*_command.cpp), with numpy arrays and dicts instead of files.
 // The GIL is released while the library works.
-#include <sstream>
+#include <atomic>
 #include <iomanip>
+#include <sstream>
 
 #include <pybind11/stl.h>
 
@@ -72,11 +73,20 @@ py::dict curve(const model::Case& c0, const py::object& points, const py::object
   }
   sim::SimulateOptions so;
   so.derivatives = derivative_keys(derivatives, c);
+  // Ctrl-C (or any Python signal handler that raises) stops the curve at its next solve: the
+  // handlers run at each point of the curve, and their exception is raised once it has stopped.
+  std::atomic<bool> interrupted{false};
+  so.cancel = &interrupted;
+  so.progress = [&interrupted](double) {
+    py::gil_scoped_acquire locked;
+    if (PyErr_CheckSignals() != 0) interrupted = true;
+  };
   sim::SimulatedCurve s;
   {
     py::gil_scoped_release unlocked;
     s = sim::simulate(c, so);
   }
+  if (interrupted) throw py::error_already_set();
   std::vector<std::string> names = io::curve_columns();
   const bool with_derivatives = !s.dforce.empty();
   if (with_derivatives)

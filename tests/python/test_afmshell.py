@@ -182,3 +182,23 @@ def test_example_script_writes_its_figures(tmp_path):
     for name in ("curve.png", "fit.png"):
         assert (out / name).stat().st_size > 10000, name
     assert (out / "measured.csv").read_text().startswith("delta_c_nm,force_nN\n")
+
+
+def test_curve_stops_on_keyboard_interrupt(definity):
+    """A signal handler that raises during afmshell.curve stops the curve at its next solve."""
+    import signal
+    import time
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, 0.3)
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            afmshell.curve(definity, points=5000, integrator="odeint")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    assert time.monotonic() - t0 < 10  # 5000 points would take minutes
