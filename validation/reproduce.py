@@ -16,7 +16,7 @@ reason, and is picked up automatically once the solver handles it.
 
 Usage (from the repository root, after `cmake --build build --target afmshell`):
 
-    /usr/bin/python3 validation/reproduce.py [--only CASE ...] [--jobs N] [--out DIR] [--reuse] [--check]
+    /usr/bin/python3 validation/reproduce.py [--integrator odeint] [--only CASE ...] [--jobs N] [--out DIR] [--reuse] [--check]
 
 --only CASE ...  run and report only these cases (the report then goes to OUT/REPORT_<CASE>.md,
                  or OUT/REPORT_subset.md for several; validation/REPORT.md is left alone)
@@ -68,7 +68,7 @@ LOAD_AT_START = os.getloadavg()[0]
 TIMEOUT_RC = 124  # exit code recorded for a case killed by --timeout
 OTHER_INTEGRATOR = "other_integrator"  # subdirectory of a case's second run with the other integrator
 BINARY = os.path.join(ROOT, "build", "afmshell")
-COMMAND = "/usr/bin/python3 validation/reproduce.py --jobs 2"
+COMMAND = "/usr/bin/python3 validation/reproduce.py --jobs 2 --integrator odeint"
 NM = 1e-9
 UM = 1e-6
 
@@ -383,10 +383,11 @@ class CubicExponent:
                 base = all_results.get(CASES[self.sensitivity].sensitivity_of)
                 if base is not None and base is not r and base.has_curve and r.meta and base.cubic_fit():
                     g, gb = r.meta["dimensionless_groups"], base.meta["dimensionless_groups"]
-                    note += (" %s has this case's kb^ (%.2g against %.2g here) and PA^ (%.3g against %.3g) with a "
-                             "flat cantilever; its exponent is %.2f on its own upper half."
-                             % (base.name, gb["kb_hat"], g["kb_hat"], gb["PA_hat"], g["PA_hat"],
-                                base.cubic_fit()["code"]))
+                    same = all(abs(gb[k] / g[k] - 1) < 0.05 for k in ("kb_hat", "PA_hat"))
+                    note += (" %s has %s kb^ = %.2g (%.2g here) and PA^ = %.3g (%.3g here), with a flat "
+                             "cantilever; its exponent is %.2f on its own upper half."
+                             % (base.name, "this case's" if same else "another", gb["kb_hat"], g["kb_hat"],
+                                gb["PA_hat"], g["PA_hat"], base.cubic_fit()["code"]))
                 note = (note + " " if note else "") + film_sensitivity_note(base, sens)
         return [Row(claim, paper, code, "%+.2f against (%s)" % (fit["code"] - fit[law], law), v, note)]
 
@@ -1741,9 +1742,9 @@ def case_rows(r, all_results):
     computed from the printed inputs), "teaching" (a teaching case's header), "sensitivity" (a rerun of
     a paper case with one input changed, whose rows are findings) or "paper" (a substantive claim)."""
     rows = group_rows(r, all_results)
-    for row in rows:
-        row.kind = "group"
     own = "sensitivity" if r.spec.sensitivity_of else "teaching" if r.spec.teaching else "paper"
+    for row in rows:  # a teaching case's groups are its header's, not the paper's
+        row.kind = "teaching" if r.spec.teaching else "group"
     for claim in r.spec.claims:
         for row in claim.rows(r, all_results):
             row.kind = "group" if isinstance(claim, ShellParameterRange) else getattr(claim, "kind", own)
@@ -2225,11 +2226,11 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
             "- Delta = Delta_C/2 per pole throughout (flat cantilever and substrate with the same potential).",
             "- figures: `%s/<case>.png` (not committed; the script writes them)." % shown_path(
                 os.path.join(out_root, "figures")), ""]
-    summary = ["## Cases", "", "| case | figure | status | time [s] |", "|---|---|---|---|"]
+    summary = ["## Cases", "", "| case | figure | status | integrator | time [s] |", "|---|---|---|---|---|"]
     for r in results:
         st = "complete" if r.complete else ("stopped at %s" % length(r.reached) if r.has_curve else
                                             "not reproduced yet")
-        summary.append("| %s | %s | %s | %.1f |" % (r.name, r.spec.figure, st, r.seconds))
+        summary.append("| %s | %s | %s | %s | %.1f |" % (r.name, r.spec.figure, st, r.integrator or "-", r.seconds))
     pending_list = ["## Not reproduced yet", ""]
     for r in results:
         if not r.has_curve or not r.complete:
@@ -2274,7 +2275,7 @@ def main(argv):
     args = parse_args(argv)
     # the command the report names: the documented one, or this run's own for a partial run
     command = COMMAND if not (args.only or args.report or args.binary != BINARY) else \
-        " ".join(["/usr/bin/python3", "validation/reproduce.py"] + list(argv))
+        " ".join(["/usr/bin/python3", "validation/reproduce.py"] + [a for a in argv if a != "--reuse"])
     out_root = os.path.abspath(args.out)
     fig_dir = os.path.join(out_root, "figures")
     os.makedirs(fig_dir, exist_ok=True)
