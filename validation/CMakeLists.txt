@@ -6,10 +6,10 @@ target_link_libraries(reissner_table PRIVATE afm_core)
 # seconds; it fails when a pinned number of validation/expected.json moves beyond its tolerance
 # (or a case takes more than 120 s). Debian's python3 on purpose (python3-matplotlib,
 # python3-numpy); a pyenv python3 on PATH may lack them. Outputs go to the build tree.
-# Not listed: pla_fig10_R5 (~90 s) and definity_manufacturer (~40 s), and the sensitivity cases
-# whose runs take minutes; the full reproduce.py run checks them (docs/reproduction.md, with the
-# times of the last run). The test runs odeint (faster); the full report uses the default
-# integrator, and definity_fig7 is run with both and compared in either mode.
+# Not listed: pla_fig10_R5 (~90-190 s), definity_manufacturer (~40-320 s) and the two
+# film-sensitivity cases (~15 s each); the full reproduce.py run checks them (docs/reproduction.md
+# gives the times of the last run). Like the full report, the test runs odeint; definity_fig7 is
+# also run with CVODES and the two curves compared.
 set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
 set(AFM_REPRODUCE_FAST_CASES
     pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9

@@ -721,7 +721,7 @@ class PressurePlateau:
         return float(pi.max() / pi.min()) if w.sum() >= 3 and pi.min() > 0 else None
 
     def rows(self, r, _all):
-        claim = "Pi^ a point load at small deformation, a plateau over the contact later, %s" % self.source
+        claim = "Pi^ forms a plateau over the contact at the largest shape, %s" % self.source
         paper = "plateau over the contact, 'followed by a local maximum ... at the edge of the transition region'"
         if not r.has_curve or not r.shapes:
             return [pending(claim, paper, r.why_not() if not r.has_curve else "no shapes written")]
@@ -736,8 +736,9 @@ class PressurePlateau:
         a = r.contact_radius_at(last["delta_c"])
         note = ("at the largest shape (Delta_C = %s) Pi^ %s over the inner half of the contact and peaks at "
                 "sigma = %.2f of the contact radius, %.3g times the pole value: a plateau followed by a maximum at the "
-                "edge of the contact, the pattern the paper's Fig. 8(b) text describes. The paper gives no "
-                "height for that maximum and Fig. 11(c) is described in words only, so the criterion "
+                "edge of the contact, the pattern the paper's Fig. 8(b) text describes ('The plateau is followed by "
+                "a local maximum in the disjoining pressure at the edge of the transition region'). The paper gives "
+                "no height for that maximum and describes the figure in words only, so the criterion "
                 "(pole >= 0.5 of the peak) is stricter than the text: undetermined, not differs."
                 % (length(last["delta_c"]),
                    ("varies by a factor %.2f" % spread) if spread else "is not positive",
@@ -873,6 +874,30 @@ class ForceAgainst17b:
                     "information: the paper fitted these parameters with (17) to the measured curve and says the "
                     "simulation with them underestimates the force at larger deformations; the measured curve is "
                     "not in the repository, so (17b) stands in for it here (F / F_(17b) = %.2f)" % x)]
+
+
+@dataclass
+class LoadAtTransition:
+    """Fig. 8(b): "The profile of the disjoining pressure resembles that of a point load placed at the pole
+    region and is gradually displaced ... Most of the loading is concentrated around the transition region,
+    while at the contact area the disjoining pressure assumes lower values": at the first shape the peak
+    Pi^ lies at the pole (within a tenth of the contact radius), at the last one near the contact edge
+    (beyond half the contact radius) with the pole below half the peak."""
+    source: str
+
+    def rows(self, r, _all):
+        claim = "Pi^ a point load at the pole first, then concentrated at the transition region, %s" % self.source
+        paper = "first shape: peak at the pole; last: peak at sigma >= 0.5 contact radius, pole < 0.5 peak"
+        if not r.has_curve or len(r.shapes) < 2:
+            return [pending(claim, paper, r.why_not() if not r.has_curve else "fewer than two shapes")]
+        first, last = r.shapes[0], r.shapes[-1]
+        a0, a1 = r.contact_radius_at(first["delta_c"]), r.contact_radius_at(last["delta_c"])
+        ok = first["peak_r"] <= 0.1 * a0 and last["peak_r"] >= 0.5 * a1 and last["pole_pi"] < 0.5 * last["peak_pi"]
+        code = "Delta_C = %s: peak at sigma = %.2f a, pole %.2f of it; Delta_C = %s: peak at sigma = %.2f a, pole " \
+               "%.2f of it (a = contact radius)" % (
+                   length(first["delta_c"]), first["peak_r"] / a0, first["pole_pi"] / first["peak_pi"],
+                   length(last["delta_c"]), last["peak_r"] / a1, last["pole_pi"] / last["peak_pi"])
+        return [Row(claim, paper, code, "", AGREES if ok else DIFFERS)]
 
 
 @dataclass
@@ -1116,6 +1141,7 @@ CASES = {
                 ElasticDominant((77 * NM, 200 * NM, 400 * NM), "Fig. 8(a): 'The dominant energies are the elastic "
                                 "components, i.e. stretching and bending'"),
                 SymmetricPressure("Fig. 8(b): 'the two profiles must be symmetric for the same deformation'"),
+                LoadAtTransition("Fig. 8(b)"),
                 IntegratorAgreement()],
         other_integrator=True),
     "definity_manufacturer": CaseSpec(
@@ -1139,7 +1165,9 @@ CASES = {
         claims=[NoBuckling(1.76 * UM, "Fig. 11(b): 'without buckling taking place'"),
                 NoDimple("Fig. 11(b): 'more elongated shapes along the equator without buckling'"),
                 StretchBendShares("Fig. 11(d)"),
-                PressurePlateau("Fig. 11(c)")],
+                PressurePlateau("Fig. 11(c): 'a point load distribution for small deformations ... followed by a "
+                                "similar pattern with ... Fig. 10(d), where the disjoining pressure forms a plateau in "
+                                "the contact region'")],
         snapshots=(0.44 * UM, 0.88 * UM, 1.496 * UM),
         snapshots_source="the labels of Fig. 11(b): Delta/R0 = 0.05, 0.10, 0.17"),
     "mf_fig11_eqn17": CaseSpec(
@@ -1163,7 +1191,9 @@ CASES = {
                                 "described by eqn (16b) on the afm curve'"),
                 NoBuckling(2 * UM, "Fig. 10(b, c): 'cannot be characterized as buckling'"),
                 BendingNegligible("Fig. 10(e): 'most of the energy is due to stretching of the shell while "
-                                  "bending is negligible'")]),
+                                  "bending is negligible'"),
+                PressurePlateau("Fig. 10(d): the disjoining pressure 'exhibits plateau in its distribution along "
+                                "the contact area'")]),
     "pla_fig10_R2": CaseSpec(
         figure="Fig. 10 (dashed)", title="PLA capsule R0 = 2 um (Lulevich et al.), spherical tip",
         groups={"kb_hat": "1.1e-5", "PA_hat": "10", "W0_hat": "5e-4", "gamma_hat": "0"},
