@@ -2265,6 +2265,8 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
     for r in results:
         if not r.has_curve or not r.complete:
             pending_list.append("- %s (%s): %s" % (r.name, r.spec.figure, r.why_not()))
+    if len(pending_list) == 2:
+        pending_list.append("- none: every case completes its curve")
     exp_rows, _ = expected_check(results, expected_path, all_results=all_results)
     exp = ["## Pinned numbers (validation/expected.json)", "",
            "| case | quantity | pinned | tolerance | code | status | source |", "|---|---|---|---|---|---|---|"]
