@@ -45,12 +45,14 @@ std::string write_case(const std::string& name, const std::string& extra_run = "
 }
 
 path::ForceCurve trace(const model::Case& c, const path::BudgetLimits& b,
-                       const std::function<void(double, const path::Observables&)>& progress = nullptr) {
+                       const std::function<void(double, const path::Observables&)>& progress = nullptr,
+                       const path::ContinuationPolicy& policy = {}) {
   const model::Model m = model::make_model(c);
   nlohmann::json settings;
   auto solver = sim::make_solver(m, c, settings);
   path::PathSettings ps = sim::path_settings(c, m);
   ps.budget = b;
+  ps.policy = policy;
   ps.progress = progress;
   return path::trace_curve(*solver, m, ps);
 }
@@ -245,4 +247,21 @@ TEST(BudgetCurve, TimeLimitAndInterruptWriteTheCurveSoFar) {
   EXPECT_NE(meta["reason"].get<std::string>().find("interrupted"), std::string::npos);
   const std::string csv = testcases::slurp(killed + "/curve.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n') - 1, meta["points"].get<long>());
+}
+
+TEST(BudgetCurve, ThePolicysNumbersAreTheOnesTheTracerUses) {
+  // No Illinois iteration allowed: the zero-force point cannot be located from the bracket alone.
+  path::ContinuationPolicy p;
+  p.root_max_iterations = 0;
+  const path::ForceCurve c = trace(read(), {}, nullptr, p);
+  EXPECT_FALSE(c.complete);
+  EXPECT_NE(c.reason.find("zero-force point"), std::string::npos) << c.reason;
+  // Pole-height steps that may only shrink, never grow: more solves for the same reach.
+  path::ContinuationPolicy q;
+  q.step_grow_limit = 1.0;
+  q.step_growth_unadvanced = 1.0;
+  const path::ForceCurve d = trace(read(), {}, nullptr, q);
+  const path::ForceCurve e = trace(read(), {});
+  ASSERT_TRUE(e.complete) << e.reason;
+  EXPECT_NE(d.solves, e.solves) << d.solves << " vs " << e.solves << ": " << d.reason;
 }

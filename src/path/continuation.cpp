@@ -13,7 +13,7 @@ namespace {
 class Tracer {
  public:
   Tracer(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s, RunBudget& budget)
-      : solver_(solver), m_(m), s_(s), budget_(budget) {}
+      : solver_(solver), m_(m), s_(s), p_(s.policy), budget_(budget) {}
 
   ForceCurve run();
 
@@ -41,7 +41,8 @@ class Tracer {
   bool finish_at_max_deformation(CurvePoint& p, const CurvePoint& last);
   /// The last recorded point's F past max_force: the curve is complete.
   bool reached_max_force();
-  /// Stall exit: 50 accepted points that moved Delta_C by less than one target step in all.
+  /// Stall exit: policy.stall_points accepted points that moved Delta_C by less than one target
+  /// step in all.
   bool stalled(size_t& mark, double& mark_dc, double target, const char* steps);
   /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
   /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
@@ -53,6 +54,7 @@ class Tracer {
   EquilibriumSolver& solver_;
   const model::Model& m_;
   const PathSettings& s_;
+  const ContinuationPolicy& p_;
   RunBudget& budget_;      ///< shared with the wall homotopy's tracer of the symmetric arrangement
   ForceCurve curve_;
   double max_slope_ = 0.0; ///< largest dF/dDelta_C of an interval so far (buckling criterion)
@@ -151,12 +153,12 @@ bool Tracer::find_zero_force(ControlKind kind, const CurvePoint& before, const C
   // It ends on the position, not on |F|: near F = 0 the slope dF/dz is set by the film and is
   // far smaller than on the curve, so a small |F| can still leave z_cs(F = 0) off by more than
   // the deformations' accuracy needs (NUMERICS.md). Force scale: eqn (17b) at the end.
-  const double d = 0.5 * s_.max_deformation;
+  const double d = p_.root_force_scale_at * s_.max_deformation;
   const double fscale = model::asymptotes::reissner_cubic_17b(m_.bending.kb, d);
-  const double ftol = 1e-12 * fscale, ctol = 1e-12;
+  const double ftol = p_.root_force_tol * fscale, ctol = p_.root_control_tol;
   root = std::abs(fa) < std::abs(fb) ? a : b;
   int side = 0;
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < p_.root_max_iterations; ++it) {
     const double c = cb - fb * (cb - ca) / (fb - fa);
     CurvePoint p;
     std::string why;
@@ -176,12 +178,12 @@ bool Tracer::find_zero_force(ControlKind kind, const CurvePoint& before, const C
       side = +1;
     }
   }
-  return std::abs(root.obs.force) <= 1e-5 * fscale;
+  return std::abs(root.obs.force) <= p_.root_accept_force * fscale;
 }
 
 void Tracer::record_contact(CurvePoint p) {
   p.delta_c = curve_.z_cs_zero - p.obs.z_cs;
-  if (!curve_.points.empty() && p.delta_c < curve_.points.back().delta_c - 1e-12 &&
+  if (!curve_.points.empty() && p.delta_c < curve_.points.back().delta_c - p_.reversal_tol &&
       (curve_.points.size() < 2 || curve_.points.back().delta_c >= curve_.points[curve_.points.size() - 2].delta_c))
     curve_.limit_points.push_back(curve_.points.back().delta_c);
   const size_t idx = curve_.points.size();
@@ -200,7 +202,7 @@ void Tracer::record_contact(CurvePoint p) {
       if (slope > max_slope_) {
         max_slope_ = slope;
         candidate_.found = false;
-      } else if (!candidate_.found && slope < 0.7 * max_slope_) {
+      } else if (!candidate_.found && slope < p_.buckling_slope_drop * max_slope_) {
         candidate_ = {true, q.delta_c, q.obs.force, idx - 1};
       }
     }
@@ -244,9 +246,11 @@ bool Tracer::reached_max_force() {
 }
 
 bool Tracer::stalled(size_t& mark, double& mark_dc, double target, const char* steps) {
-  if (curve_.points.size() < mark + 50) return false;
+  const auto n = static_cast<size_t>(p_.stall_points);
+  if (curve_.points.size() < mark + n) return false;
   if (curve_.points.back().delta_c - mark_dc < target) {
-    curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) + ": 50 " + steps +
+    curve_.reason = "stalled near Delta_C^ = " + std::to_string(curve_.points.back().delta_c) + ": " +
+                    std::to_string(n) + " " + steps +
                     " advanced Delta_C by less than one target step";
     return true;
   }
@@ -276,7 +280,7 @@ bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& al
     const Eigen::VectorXd step = out.u - b.u;
     const double pred = alpha * c.direction.norm(), corr = (out.u - c.origin).norm();
     const double cosang = step.dot(c.direction) / std::max(1e-300, step.norm() * c.direction.norm());
-    if (corr > 0.5 * pred || (cosang < 0.9 && half < 4)) {
+    if (corr > p_.guard_corrector * pred || (cosang < p_.guard_secant_cos && half < p_.guard_secant_halvings)) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "the arclength step left the branch (corrector %.3g of the step, secant turned "
                     "by %.1f deg)", corr / std::max(1e-300, pred), std::acos(std::clamp(cosang, -1.0, 1.0)) * 180.0 / M_PI);
@@ -301,12 +305,12 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
   if (needs_wall_homotopy(m_) && s_.solver_for) return approach_by_wall_homotopy();
   const double dA = m_.cantilever.potential.dA;
   std::string why;
-  // 1. Pole-gap control from 3 deltaA down to deltaA. A soft shell under a strong film
+  // 1. Pole-gap control from approach_start_gap deltaA down to deltaA. A soft shell under a strong film
   //    (Definity with the manufacturer's shell, W0^/kb^ ~ 1000) has a fold in the pole gap
   //    before deltaA, where the pole region snaps into the film: the pole height (step 2)
   //    passes it, so a failed step hands over to step 2 once two approach points exist.
   for (int k = 0; k <= s_.approach_steps; ++k) {
-    const double gap = dA * std::pow(3.0, 1.0 - static_cast<double>(k) / s_.approach_steps);
+    const double gap = dA * std::pow(p_.approach_start_gap, 1.0 - static_cast<double>(k) / s_.approach_steps);
     CurvePoint p;
     if (!solve_at({ControlKind::PoleGap, gap}, last_two(approach), p, why)) {
       if (approach.size() >= 2 && m_.symmetric()) break;
@@ -318,14 +322,14 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
   // 2. The north-pole height as control down to the zero-force point, located as a root.
   if (!m_.symmetric()) return approach_by_arclength(approach);
   const ControlKind kind = ControlKind::PoleHeight;
-  double h = std::min(0.1 * dA, s_.max_deformation / std::max(1, s_.points - 1));
-  for (int guard = 0; guard < 2000; ++guard) {
+  double h = std::min(p_.approach_first_step * dA, s_.max_deformation / std::max(1, s_.points - 1));
+  for (int guard = 0; guard < p_.approach_guard; ++guard) {
     const CurvePoint& last = approach.back();
     const double c = solver_.control_value(kind, last.u) - h;
     CurvePoint p;
     if (!solve_at({kind, c}, last_two(approach), p, why)) {
       h *= 0.5;
-      if (h < 1e-4 * dA) {
+      if (h < p_.approach_min_step * dA) {
         // a fold in the pole height itself (the pole lifting inside the adhesion patch):
         // arclength steps go round it
         if (s_.log) s_.log("pole-height steps stalled (" + why + "): arclength from here");
@@ -337,7 +341,7 @@ bool Tracer::approach_adhesive(std::vector<CurvePoint>& approach) {
     }
     if (last.obs.force < 0.0 && p.obs.force >= 0.0) return record_zero_force(kind, last, p);
     approach.push_back(std::move(p));
-    h = std::min(h * 1.5, 0.2 * dA);
+    h = std::min(h * p_.approach_growth, p_.approach_max_step * dA);
   }
   curve_.reason = "no zero-force point found on the approach";
   return false;
@@ -352,8 +356,8 @@ bool Tracer::approach_by_arclength(std::vector<CurvePoint>& approach) {
   // held at its south pole it meets a fold where that film stops thinning).
   std::string why;
   double alpha = 1.0;
-  const double max_dz = 0.2 * std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
-  for (int guard = 0; guard < 2000; ++guard) {
+  const double max_dz = p_.approach_arclength_max_dz * std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
+  for (int guard = 0; guard < p_.approach_guard; ++guard) {
     const CurvePoint& a = approach[approach.size() - 2];
     const CurvePoint& b = approach.back();
     CurvePoint p;
@@ -361,7 +365,7 @@ bool Tracer::approach_by_arclength(std::vector<CurvePoint>& approach) {
       curve_.reason = "approach stalled before contact (arclength): " + why;
       return false;
     }
-    if (p.obs.south_pole_height > 5.0 * m_.substrate.potential.dA) {
+    if (p.obs.south_pole_height > p_.left_substrate_film * m_.substrate.potential.dA) {
       curve_.reason = "approach left the substrate (south-pole film " +
                       std::to_string(p.obs.south_pole_height / m_.substrate.potential.dA) +
                       " deltaA): the path from equal films is the bridge between the walls that is unstable to "
@@ -371,7 +375,8 @@ bool Tracer::approach_by_arclength(std::vector<CurvePoint>& approach) {
     if (b.obs.force < 0.0 && p.obs.force >= 0.0) return record_zero_force(ControlKind::CantileverPosition, b, p);
     const double dz = std::abs(p.obs.z_cs - b.obs.z_cs);
     approach.push_back(std::move(p));
-    alpha = std::min(1.5, dz > 0.0 ? 0.8 * max_dz / dz : 1.5);
+    alpha = std::min(p_.approach_arclength_max_alpha,
+                     dz > 0.0 ? p_.approach_arclength_aim * max_dz / dz : p_.approach_arclength_max_alpha);
   }
   curve_.reason = "no zero-force point found on the approach";
   return false;
@@ -398,7 +403,7 @@ bool Tracer::approach_by_wall_homotopy() {
   const double z_pole = s0->control_value(ControlKind::PoleHeight, state.u);
   // 2. Blend the cantilever into the case's at that north-pole height; each model's z_cs
   //    counts from its own tip's reference point (apex_offset).
-  double t = 0.0, dt = 0.05, offset = m0.cantilever.apex_offset();
+  double t = 0.0, dt = p_.homotopy_first_dt, offset = m0.cantilever.apex_offset();
   while (t < 1.0) {
     const double tn = std::min(1.0, t + dt);
     const model::Model mt = blend_cantilever(m_, tn);
@@ -416,7 +421,7 @@ bool Tracer::approach_by_wall_homotopy() {
     if (!sum.ok) {
       ++curve_.failed_solves;
       dt *= 0.5;
-      if (dt < 1e-4) {
+      if (dt < p_.homotopy_min_dt) {
         curve_.reason = "wall homotopy stalled at t = " + std::to_string(t) + " (blending the cantilever from the "
                         "substrate's wall into the case's): " + sum.message;
         return false;
@@ -426,7 +431,7 @@ bool Tracer::approach_by_wall_homotopy() {
     state.u = u;
     offset = mt.cantilever.apex_offset();
     t = tn;
-    dt = std::min(2.0 * dt, 0.25);
+    dt = std::min(p_.homotopy_growth * dt, p_.homotopy_max_dt);
   }
   try {
     state.obs = solver_.observe(state.u);
@@ -443,13 +448,13 @@ bool Tracer::settle_zero_force(const CurvePoint& start) {
   const double dA = std::min(m_.cantilever.potential.dA, m_.substrate.potential.dA);
   CurvePoint a = start;
   const double dir = a.obs.force > 0.0 ? +1.0 : -1.0; // F > 0: raise the pole to unload
-  double h = 0.02 * dA;
-  for (int guard = 0; guard < 200; ++guard) {
+  double h = p_.settle_first_step * dA;
+  for (int guard = 0; guard < p_.settle_guard; ++guard) {
     CurvePoint b;
     const double c = solver_.control_value(ControlKind::PoleHeight, a.u) + dir * h;
     if (!solve_at({ControlKind::PoleHeight, c}, {&a}, b, why)) {
       h *= 0.5;
-      if (h < 1e-6 * dA) break;
+      if (h < p_.settle_min_step * dA) break;
       continue;
     }
     if ((a.obs.force < 0.0) != (b.obs.force < 0.0)) {
@@ -457,7 +462,7 @@ bool Tracer::settle_zero_force(const CurvePoint& start) {
       break;
     }
     a = std::move(b);
-    h = std::min(1.5 * h, 0.2 * dA);
+    h = std::min(p_.approach_growth * h, p_.approach_max_step * dA);
   }
   curve_.reason = "no zero-force point near the end of the wall homotopy: " + why;
   return false;
@@ -468,13 +473,13 @@ bool Tracer::approach_repulsive(std::vector<CurvePoint>& approach) {
   // geometric contact of the undeformed sphere, the tip's apex at z = 2.
   curve_.z_cs_zero = 2.0 + m_.cantilever.apex_offset();
   // Start where the force on the undeformed sphere, ~ 2 pi c / gap^2 with c = -A / (12 pi),
-  // is 1e-4 of the Reissner force at the end of the curve, and halve the pole gap until the
+  // is repulsive_start_force of the Reissner force at the end of the curve, and halve the pole gap until the
   // cantilever passes z_cs_zero.
   const double c = -m_.cantilever.potential.A / (12.0 * M_PI);
   const double f_end = model::asymptotes::reissner_13b(m_.bending.kb, s_.max_deformation);
-  double gap = std::sqrt(2.0 * M_PI * c / (1e-4 * f_end));
+  double gap = std::sqrt(2.0 * M_PI * c / (p_.repulsive_start_force * f_end));
   std::string why;
-  for (int k = 0; k < 200; ++k, gap *= 0.7) {
+  for (int k = 0; k < p_.repulsive_guard; ++k, gap *= p_.repulsive_gap_factor) {
     CurvePoint p;
     if (!solve_at({ControlKind::PoleGap, gap}, last_two(approach), p, why)) {
       curve_.reason = "approach failed at pole gap " + std::to_string(gap) + " R0: " + why;
@@ -527,7 +532,7 @@ void Tracer::follow() {
   double h = target;
 
   // Contact branch.
-  const int max_steps = 50 * std::max(10, s_.points);
+  const int max_steps = p_.steps_per_point * std::max(10, s_.points);
   size_t stall_mark = 0;    // index and Delta_C at the last check for progress
   double stall_dc = curve_.points.back().delta_c;
   for (int step = 0; step < max_steps; ++step) {
@@ -547,7 +552,7 @@ void Tracer::follow() {
     }
     if (!ok) { // fall back to the cantilever position
       dz = 0.0;
-      ok = solve_at({ControlKind::CantileverPosition, last.obs.z_cs - 0.25 * target}, hist, p, why);
+      ok = solve_at({ControlKind::CantileverPosition, last.obs.z_cs - p_.fallback_zcs_step * target}, hist, p, why);
       if (!ok) {
         curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(last.delta_c) + " (pole-height and "
                         "cantilever-position steps failed): " + why;
@@ -559,9 +564,10 @@ void Tracer::follow() {
     record_contact(std::move(p));
     if (reached_max_force()) return;
     // aim the next pole-height step at a change of Delta_C of `target`
-    if (dz > 0.0 && achieved > 0.0) h = std::clamp(dz * target / achieved, 0.5 * dz, 2.0 * dz);
-    else if (dz > 0.0) h = 1.5 * dz;
-    h = std::min(h, 50.0 * target);
+    if (dz > 0.0 && achieved > 0.0)
+      h = std::clamp(dz * target / achieved, p_.step_shrink_limit * dz, p_.step_grow_limit * dz);
+    else if (dz > 0.0) h = p_.step_growth_unadvanced * dz;
+    h = std::min(h, p_.max_step * target);
   }
   curve_.reason = "step limit reached before max_deformation";
   return;
@@ -582,7 +588,7 @@ bool Tracer::run_arclength_branch() {
     const size_t n = P.size();
     if (n < 3) return;
     const double d0 = P[n - 3].delta_c, d1 = P[n - 2].delta_c, d2 = P[n - 1].delta_c;
-    const bool is_max = d2 < d1 - 1e-12 && d1 >= d0, is_min = d2 > d1 + 1e-12 && d1 <= d0;
+    const bool is_max = d2 < d1 - p_.reversal_tol && d1 >= d0, is_min = d2 > d1 + p_.reversal_tol && d1 <= d0;
     if (!is_max && !is_min) return;
     const double s1 = (P[n - 2].u - P[n - 3].u).norm(), s2 = s1 + (P[n - 1].u - P[n - 2].u).norm();
     double v = d1;
@@ -600,7 +606,7 @@ bool Tracer::run_arclength_branch() {
     CurvePoint p;
     const double c0 = solver_.control_value(ControlKind::PoleHeight, z.u);
     bool ok = false;
-    for (double dz = target; !ok && dz > 1e-4 * target; dz *= 0.5)
+    for (double dz = target; !ok && dz > p_.arclength_first_min_step * target; dz *= 0.5)
       ok = solve_at({ControlKind::PoleHeight, c0 - dz}, {&z}, p, why);
     if (!ok) {
       curve_.reason = "no first step beyond the zero-force point: " + why;
@@ -611,14 +617,14 @@ bool Tracer::run_arclength_branch() {
   double alpha = 1.0;
   size_t stall_mark = curve_.points.size();
   double stall_dc = curve_.points.back().delta_c;
-  const int max_steps = 50 * std::max(10, s_.points);
+  const int max_steps = p_.steps_per_point * std::max(10, s_.points);
   for (int step = 0; step < max_steps; ++step) {
     if (stalled(stall_mark, stall_dc, target, "arclength steps")) return false;
     const CurvePoint& a = curve_.points[curve_.points.size() - 2];
     const CurvePoint& b = curve_.points.back();
     CurvePoint p;
     const double alpha_tried = alpha;
-    if (!arclength_step(a, b, alpha, 4.0 * target, p, why)) {
+    if (!arclength_step(a, b, alpha, p_.arclength_max_dz * target, p, why)) {
       curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
       return false;
     }
@@ -633,9 +639,10 @@ bool Tracer::run_arclength_branch() {
     // The next secant is this step: scale it toward a Delta_C change of `target`, but where
     // the path turns (near a fold, where Delta_C hardly changes while the shape does) or the
     // step had to be halved, do not lengthen it.
-    const double scale = achieved > 0.0 ? target / achieved : 2.0;
-    const double grow = halved || turn < 0.98 ? (turn < 0.95 ? 0.7 : 1.0) : 2.0;
-    alpha = std::clamp(scale, 0.5, grow);
+    const double scale = achieved > 0.0 ? target / achieved : p_.arclength_grow;
+    const double grow =
+        halved || turn < p_.turn_hold ? (turn < p_.turn_shrink ? p_.turn_shrink_factor : 1.0) : p_.arclength_grow;
+    alpha = std::clamp(scale, p_.step_shrink_limit, grow);
   }
   curve_.reason = "step limit reached before max_deformation";
   return false;

@@ -10,7 +10,7 @@
 //     the requested maximum force.
 // Events: the buckling point, where the linear (Reissner) branch turns into the curved-down
 // (Pogorelov) one: the start of the first interval whose slope dF/dDelta_C falls below 70 % of
-// the largest slope so far, confirmed once the contact becomes a ring around a dimple (pole gap
+// the largest slope so far (ContinuationPolicy::buckling_slope_drop), confirmed once the contact becomes a ring around a dimple (pole gap
 // above the smallest gap by more than the potential's range). Separately: the first ring
 // contact and the first change of sign of the pole curvature (with a thin film the pole can
 // dimple inside it long before the shell buckles).
@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 #include "model/model.hpp"
+#include "path/continuation_policy.hpp"
 #include "path/equilibrium_solver.hpp"
 #include "path/run_budget.hpp"
 #include "path/wall_homotopy.hpp"
@@ -47,6 +48,8 @@ struct PathSettings {
   /// --time-limit): spent, the curve ends incomplete with the points so far and
   /// ForceCurve::budget_stop naming it.
   BudgetLimits budget;
+  /// The path follower's step sizes, guards and event thresholds (path/continuation_policy.hpp).
+  ContinuationPolicy policy;
 };
 
 struct CurvePoint {
