@@ -208,6 +208,7 @@ LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int m
   double cost = cost_of();
   double step_sigma = predicted_step_in_sigma();
   if (step_sigma <= kStepInSigma) return finish("converged", at_minimum);
+  double recent_gain[3] = {0.0, 0.0, 0.0};
   for (int it = 1; it <= max_iterations; ++it) {
     const int s = gsl_multifit_nlinear_iterate(w.get());
     if (s == GSL_ENOPROG) {
@@ -228,6 +229,13 @@ LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int m
     if (gsl_multifit_nlinear_test(1e-10, 1e-10, 0.0, &info, w.get()) == GSL_SUCCESS)
       return finish("converged", info == 1 ? "step below 1e-10 of the parameters" : "gradient below 1e-10");
     if (cost - new_cost <= 1e-12 * cost) return finish("converged", "chi^2 changed by less than 1e-12 relative");
+    // A parameter running to where it has no effect (k_c -> infinity in its logarithm) lowers
+    // chi^2 by ever less while its standard error grows with it: stop when three iterations
+    // together gain less than 1e-6 of chi^2 (1e-4 of one standard deviation's worth at n = 100).
+    recent_gain[it % 3] = cost - new_cost;
+    if (it >= 3 && recent_gain[0] + recent_gain[1] + recent_gain[2] <= 1e-6 * new_cost)
+      return finish("converged", "chi^2 gained less than 1e-6 relative over three iterations (a parameter runs to "
+                                 "where it has no effect)");
     cost = new_cost;
   }
   return finish("not-converged", "max_iterations (" + std::to_string(max_iterations) + ") reached");
