@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <random>
 
 #include "analysis/estimate.hpp"
@@ -269,6 +270,59 @@ TEST(Estimate, JsonFollowsTheOutputContract) {
   EXPECT_TRUE(j["r2"].is_number());
   EXPECT_EQ(j["fits"][0]["law"], "17a");
   EXPECT_TRUE(j["groups"]["kb_hat"].is_number());
+}
+
+TEST(Estimate, JsonCarriesTheFitStatisticsNoiseAndCorrelation) {
+  // Issue 11 item 7: rms_N, aic, bic, noise_N and the properties' correlation, as fit.json has them.
+  const auto c = lipid();
+  const Shell s = shell_of(c);
+  const double sigma = 0.01 * law_17a(s)(0.4 * s.R0);
+  const int n = 200;
+  const auto r = estimate(curve_of(law_17a(s), 0.4 * s.R0, n, sigma), c, "reissner+cubic");
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_TRUE(r.rms_N && r.aic && r.bic);
+  EXPECT_NEAR(*r.rms_N / sigma, 1.0, 0.15); // the residuals are the noise put in
+  EXPECT_EQ(r.fits[0].points, n);            // 17a over the whole curve: one fit, two coefficients
+  const double rss = *r.rms_N * *r.rms_N * n;
+  const double m2lnL = n * std::log(2 * std::numbers::pi * rss / n) + n;
+  EXPECT_NEAR(*r.aic, m2lnL + 2 * 3, 1e-9 * std::abs(*r.aic));
+  EXPECT_NEAR(*r.bic, m2lnL + 3 * std::log(double(n)), 1e-9 * std::abs(*r.bic));
+  EXPECT_DOUBLE_EQ(r.noise_N, sigma);
+  EXPECT_EQ(r.noise_source, "data");
+  const auto j = afm::analysis::estimate_json(r);
+  EXPECT_DOUBLE_EQ(j["rms_N"].get<double>(), *r.rms_N);
+  EXPECT_DOUBLE_EQ(j["noise_N"].get<double>(), sigma);
+  EXPECT_TRUE(j["aic"].is_number());
+  EXPECT_TRUE(j["bic"].is_number());
+  EXPECT_TRUE(j["fits"][0]["rms_N"].is_number());
+  ASSERT_TRUE(j["correlation"].is_object());
+  EXPECT_EQ(j["correlation"]["names"], nlohmann::json({"area_dilatation_modulus", "bending_modulus"}));
+  const auto& m = j["correlation"]["matrix"];
+  EXPECT_DOUBLE_EQ(m[0][0].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(m[0][1].get<double>(), m[1][0].get<double>());
+  // kb = (slope R0 / 4)^2 / chi and the slope and cubic coefficients anti-correlate: chi and kb
+  // come out strongly anti-correlated.
+  EXPECT_LT(m[0][1].get<double>(), -0.5);
+  EXPECT_GT(m[0][1].get<double>(), -1.0);
+}
+
+TEST(Estimate, OneLawRouteHasItsOwnStatisticsAndATrivialCorrelation) {
+  const auto c = polymer();
+  const Shell s = shell_of(c);
+  const double db = s.R0 * as::buckling_delta_c_15(s.h_hat);
+  const auto r = estimate(curve_of(buckling_law(s), 3 * db, 600, 0.01 * buckling_law(s)(db)), c, "reissner+buckling");
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_EQ(r.fits.size(), 2u); // the buckling point is no least-squares fit of the force
+  ASSERT_TRUE(r.fits[0].rss_N2 && r.rms_N);
+  EXPECT_FALSE(r.fits[1].rss_N2);
+  EXPECT_DOUBLE_EQ(*r.rms_N, std::sqrt(*r.fits[0].rss_N2 / r.fits[0].points));
+  ASSERT_EQ(r.correlation_names, (std::vector<std::string>{"youngs_modulus", "thickness"}));
+  // E from the slope and h (E ~ slope h^-2 at fixed slope): E and h anti-correlate
+  EXPECT_LT(r.correlation[0][1], 0.0);
+  const auto one = estimate(curve_of(reissner_law(s), 100e-9, 60, 1e-12), c, "reissner");
+  ASSERT_TRUE(one.ok()) << one.reason;
+  ASSERT_EQ(one.correlation.size(), 1u);
+  EXPECT_DOUBLE_EQ(one.correlation[0][0], 1.0);
 }
 
 // ---- bad inputs ---------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "analysis/fit.hpp"
 #include "model/asymptotes.hpp"
@@ -255,6 +256,8 @@ TEST(FitMachinery, AFailingTrialCurveIsASmallerStepNotAFailure) {
   EXPECT_NE(bad.reason.find("start curve failed"), std::string::npos) << bad.reason;
   EXPECT_NE(bad.reason.find("Newton failed (test)"), std::string::npos) << bad.reason;
   EXPECT_EQ(analysis::fit_json(bad)["r2"], nullptr);
+  EXPECT_TRUE(analysis::fit_json(bad)["area_dilatation_modulus"]["value"].is_null()); // nothing was fitted
+  EXPECT_TRUE(analysis::fit_json(bad)["area_dilatation_modulus"]["start"].is_number());
 }
 
 TEST(FitMachinery, RowsBeforeContactUseTheApproachOrAreLeftOut) {
@@ -305,6 +308,53 @@ TEST(FitMachinery, SpringConstantEffectScalesTheReissnerProduct) {
   ASSERT_TRUE(r.spring_constant["assessed"].get<bool>());
   const double rel = r.spring_constant["effect"]["bending_modulus"]["relative_change"].get<double>();
   EXPECT_NEAR(rel, 2 * 0.15, 0.02);
+}
+
+TEST(FitMachinery, FitsOnParallelThreadsGiveTheSequentialAnswers) {
+  // A folder of curves fits on a pool of threads (app/curve_batch.hpp): GSL's error handler is
+  // set once per process, each fit has its own workspace, so threads change no answer.
+  const model::Case truth = lipid();
+  model::Case start = truth;
+  sim::set_key(start, "area_dilatation_modulus", 0.3);
+  const FitOptions o = options({"area_dilatation_modulus", "bending_modulus"});
+  std::vector<analysis::DeformationData> data;
+  for (unsigned seed = 1; seed <= 4; ++seed) data.push_back(law_data(truth, 60, 400e-9, 3e-9, 0.01, seed));
+  std::vector<analysis::FitResult> sequential, parallel(data.size());
+  for (const auto& d : data) sequential.push_back(analysis::fit(d, start, o));
+  std::vector<std::thread> pool;
+  for (std::size_t i = 0; i < data.size(); ++i)
+    pool.emplace_back([&, i] { parallel[i] = analysis::fit(data[i], start, o); });
+  for (auto& t : pool) t.join();
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    ASSERT_TRUE(sequential[i].converged()) << sequential[i].reason;
+    EXPECT_EQ(analysis::fit_json(parallel[i]).dump(), analysis::fit_json(sequential[i]).dump()) << i;
+  }
+  EXPECT_NE(sequential[0].values[0].value, sequential[1].values[0].value); // different data, different answers
+}
+
+TEST(FitOutput, JsonFollowsTheContract) {
+  const model::Case truth = lipid();
+  const auto data = law_data(truth, 60, 400e-9, 3e-9, 0.01);
+  FitOptions o = options({"area_dilatation_modulus", "bending_modulus"});
+  const nlohmann::json j = analysis::fit_json(analysis::fit(data, truth, o));
+  for (const char* k : {"area_dilatation_modulus", "bending_modulus", "contact_offset_m"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_TRUE(j[k]["value"].is_number()) << k;
+    EXPECT_TRUE(j[k]["stderr"].is_number()) << k;
+  }
+  EXPECT_EQ(j["free"], nlohmann::json({"area_dilatation_modulus", "bending_modulus"}));
+  EXPECT_TRUE(j["route"].is_null()); // --start case: no estimator route
+  ASSERT_EQ(j["range_m"].size(), 2u);
+  for (const char* k : {"r2", "aic", "bic", "rms_N", "noise_N"}) EXPECT_TRUE(j[k].is_number()) << k;
+  EXPECT_EQ(j["correlation"]["names"], nlohmann::json({"area_dilatation_modulus", "bending_modulus", "contact_offset_m"}));
+  EXPECT_EQ(j["correlation"]["matrix"].size(), 3u);
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_TRUE(j["reason"].is_string());
+  o.start = "estimate";
+  o.route = "reissner+cubic";
+  const nlohmann::json e = analysis::fit_json(analysis::fit(data, truth, o));
+  EXPECT_EQ(e["route"], "reissner+cubic");
+  EXPECT_EQ(e["start"]["route"], "reissner+cubic");
 }
 
 TEST(FitParameters, LogTransformsKeepTheSignAndPropagateErrors) {

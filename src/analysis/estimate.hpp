@@ -50,6 +50,8 @@ struct RouteFit {
   int points = 0;
   std::map<std::string, EstimatedValue> parameters; ///< SI, names carry units: "slope_N_per_m"
   std::optional<double> r2;        ///< coefficient of determination (none for a point)
+  std::optional<double> rss_N2;    ///< sum of squared force residuals (none for a point)
+  int parameters_fitted = 0;       ///< coefficients of the least squares (0 for a point)
 };
 
 struct EstimateResult {
@@ -62,6 +64,15 @@ struct EstimateResult {
   std::vector<RouteFit> fits;
   std::array<double, 2> range_m{}; ///< Delta_C [m] spanned by all fits
   std::optional<double> r2;        ///< the smallest R^2 among the fits
+  /// The route's force least squares together (rows, coefficients and RSS summed over its
+  /// fits; a buckling point is none): sqrt(RSS / n) [N] and AIC, BIC as fit.json's.
+  std::optional<double> rms_N, aic, bic;
+  double noise_N = 0;              ///< the branch's force noise sigma [N]
+  std::string noise_source;        ///< "data" (the import's baseline rms) | "scatter"
+  /// Correlation of the estimated properties (the delta method's covariance), in the order of
+  /// correlation_names; NaN where a standard error is 0.
+  std::vector<std::string> correlation_names;
+  std::vector<std::vector<double>> correlation;
   /// Derived groups: chi_N_per_m, kb_N_m, E h^2, equivalent thickness, kb_hat, PA_hat,
   /// P0_hat, gamma_hat, buckling Delta / h, ...
   nlohmann::json groups = nlohmann::json::object();
@@ -71,6 +82,10 @@ struct EstimateResult {
 
 /// Route names, without "auto".
 const std::vector<std::string>& estimate_routes();
+
+/// Throws std::invalid_argument for an unknown route (listing the allowed ones) or a route the
+/// case's form does not allow (polymer routes on a lipid-form case), as estimate() does.
+void check_estimate_route(const std::string& route, const model::Case& c);
 
 /// The route "auto" resolves to for this data and case (see above).
 std::string default_route(const DeformationData& data, const model::Case& c);

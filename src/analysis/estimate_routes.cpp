@@ -10,6 +10,7 @@
 
 #include "analysis/estimate_fits.hpp"
 #include "analysis/estimate_ranges.hpp"
+#include "analysis/fit.hpp"
 #include "model/asymptotes.hpp"
 #include "model/model.hpp"
 #include "sim/case_keys.hpp"
@@ -43,8 +44,17 @@ struct Setting {
 
 bool polymer_form(const model::Case& c) { return c.shell.youngs_modulus.has_value() && c.shell.thickness.has_value(); }
 
-EstimatedValue value_of(const Eigen::VectorXd& q, const Eigen::MatrixXd& cov, int k) {
-  return {q(k), std::sqrt(std::max(cov(k, k), 0.0))};
+/// The properties `names` = q with covariance `cov` (delta method), and their correlation.
+void set_properties(EstimateResult& r, const std::vector<std::string>& names, const Eigen::VectorXd& q,
+                    const Eigen::MatrixXd& cov) {
+  const int n = static_cast<int>(names.size());
+  r.correlation_names = names;
+  r.correlation.assign(n, std::vector<double>(n, NAN));
+  for (int i = 0; i < n; ++i) {
+    r.properties[names[i]] = {q(i), std::sqrt(std::max(cov(i, i), 0.0))};
+    for (int j = 0; j < n; ++j)
+      if (cov(i, i) > 0 && cov(j, j) > 0) r.correlation[i][j] = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+  }
 }
 
 RouteFit route_fit(std::string law, std::string form, std::string rule, const Branch& b, std::size_t from,
@@ -56,6 +66,8 @@ RouteFit route_fit(std::string law, std::string form, std::string rule, const Br
   r.range_m = {b.x[from], b.x[to - 1]};
   r.points = static_cast<int>(to - from);
   r.r2 = f.r2;
+  r.rss_N2 = f.rms * f.rms * f.n;
+  r.parameters_fitted = static_cast<int>(f.p.size());
   return r;
 }
 
@@ -159,8 +171,7 @@ RouteFit buckling_fit(const Buckling& bk) {
 }
 
 void set_polymer(EstimateResult& r, const Eigen::VectorXd& q, const Eigen::MatrixXd& cov) {
-  r.properties["youngs_modulus"] = value_of(q, cov, 0);
-  r.properties["thickness"] = value_of(q, cov, 1);
+  set_properties(r, {"youngs_modulus", "thickness"}, q, cov);
 }
 
 void route_reissner(const Setting& s, EstimateResult& r) {
@@ -177,7 +188,7 @@ void route_reissner(const Setting& s, EstimateResult& r) {
       return q;
     };
     const Eigen::VectorXd q = f(p);
-    r.properties["youngs_modulus"] = value_of(q, propagate(f, p, cp), 0);
+    set_properties(r, {"youngs_modulus"}, q, propagate(f, p, cp));
   } else {
     const double chi = *s.c.shell.area_dilatation_modulus;
     auto f = [&](const Eigen::VectorXd& v) {
@@ -186,7 +197,7 @@ void route_reissner(const Setting& s, EstimateResult& r) {
       return q;
     };
     const Eigen::VectorXd q = f(p);
-    r.properties["bending_modulus"] = value_of(q, propagate(f, p, cp), 0);
+    set_properties(r, {"bending_modulus"}, q, propagate(f, p, cp));
   }
 }
 
@@ -288,10 +299,7 @@ void route_cubic(const Setting& s, EstimateResult& r, bool with_reissner) {
     const Eigen::VectorXd q = g(p);
     const Eigen::MatrixXd cq = propagate(g, p, f.cov);
     if (s.polymer) set_polymer(r, q, cq);
-    else {
-      r.properties["area_dilatation_modulus"] = value_of(q, cq, 0);
-      r.properties["bending_modulus"] = value_of(q, cq, 1);
-    }
+    else set_properties(r, {"area_dilatation_modulus", "bending_modulus"}, q, cq);
   } else {
     auto g = [&](const Eigen::VectorXd& v) {
       Eigen::VectorXd q(1);
@@ -300,7 +308,7 @@ void route_cubic(const Setting& s, EstimateResult& r, bool with_reissner) {
       return q;
     };
     const Eigen::VectorXd q = g(p);
-    r.properties[s.polymer ? "youngs_modulus" : "area_dilatation_modulus"] = value_of(q, propagate(g, p, f.cov), 0);
+    set_properties(r, {s.polymer ? "youngs_modulus" : "area_dilatation_modulus"}, q, propagate(g, p, f.cov));
   }
 }
 
@@ -353,7 +361,10 @@ Setting setting(const DeformationData& data, const model::Case& c) {
   return s;
 }
 
-void check_route(const std::string& route, const model::Case& c) {
+
+} // namespace
+
+void check_estimate_route(const std::string& route, const model::Case& c) {
   const auto& all = estimate_routes();
   if (route != "auto" && std::find(all.begin(), all.end(), route) == all.end()) {
     std::string list = "auto";
@@ -366,8 +377,6 @@ void check_route(const std::string& route, const model::Case& c) {
                                 " gives the lipid form (area_dilatation_modulus + bending_modulus); allowed for it: "
                                 "auto, reissner, reissner+cubic, cubic");
 }
-
-} // namespace
 
 const std::vector<std::string>& estimate_routes() {
   static const std::vector<std::string> r{"reissner", "reissner+buckling", "reissner+pogorelov", "reissner+cubic", "cubic"};
@@ -382,7 +391,7 @@ std::string default_route(const DeformationData& data, const model::Case& c) {
 }
 
 EstimateResult estimate(const DeformationData& data, const model::Case& c, const std::string& route) {
-  check_route(route, c);
+  check_estimate_route(route, c);
   const Setting s = setting(data, c);
   EstimateResult r;
   r.route = route == "auto" ? default_route(data, c) : route;
@@ -408,13 +417,27 @@ EstimateResult estimate(const DeformationData& data, const model::Case& c, const
     r.status = "failed";
     r.reason = f.reason;
   }
-  if (!r.ok()) r.properties.clear();
+  if (!r.ok()) {
+    r.properties.clear();
+    r.correlation.clear();
+    r.correlation_names.clear();
+  }
   bool first = true;
+  int n = 0, k = 0;
+  double rss = 0;
   for (const auto& f : r.fits) {
     r.range_m = first ? f.range_m : std::array<double, 2>{std::min(r.range_m[0], f.range_m[0]), std::max(r.range_m[1], f.range_m[1])};
     first = false;
     if (f.r2) r.r2 = r.r2 ? std::min(*r.r2, *f.r2) : *f.r2;
+    if (f.rss_N2) n += f.points, k += f.parameters_fitted, rss += *f.rss_N2;
   }
+  // The route's force least squares taken together (the buckling point is not one).
+  if (n > k) {
+    const FitStatistics st = fit_statistics(n, k, rss, 0.0);
+    r.rms_N = st.rms, r.aic = st.aic, r.bic = st.bic;
+  }
+  r.noise_N = s.b.sigma;
+  r.noise_source = s.b.sigma_source;
   if (r.ok()) add_groups(s, r);
   return r;
 }

@@ -101,12 +101,17 @@ std::vector<std::vector<double>> correlation_of(const std::vector<std::vector<do
 
 } // namespace
 
-FitResult fit(const DeformationData& data, const model::Case& c, const FitOptions& o) {
+std::vector<std::string> check_fit_request(const model::Case& c, const FitOptions& o) {
   check_options(o);
   model::make_model(c); // a case the model rejects is bad input
+  if (o.start == "estimate" && o.route != "auto") check_estimate_route(o.route, c);
+  return free_keys(c, o.free);
+}
+
+FitResult fit(const DeformationData& data, const model::Case& c, const FitOptions& o) {
+  const std::vector<std::string> keys = check_fit_request(c, o);
   if (data.delta_c.size() != data.force.size() || data.delta_c.empty())
     throw std::invalid_argument("fit: DATA " + data.source + " has no rows");
-  const std::vector<std::string> keys = free_keys(c, o.free);
 
   FitResult r;
   r.free = keys;

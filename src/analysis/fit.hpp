@@ -115,6 +115,9 @@ struct FitStatistics {
 };
 /// Throws std::invalid_argument when sizes differ or n <= k.
 FitStatistics fit_statistics(const std::vector<double>& data, const std::vector<double>& model, int k);
+/// The same from n, k, the sum of squared residuals and the total sum of squares about the
+/// mean. Throws std::invalid_argument when n <= k.
+FitStatistics fit_statistics(int n, int k, double rss, double tss);
 
 struct FitResult {
   std::string status = "failed"; ///< "converged" | "not-converged" | "failed"
@@ -137,6 +140,10 @@ struct FitResult {
   std::vector<std::string> notes;
   bool converged() const { return status == "converged"; }
 };
+
+/// The checks of fit() that do not depend on the data: the options, the case (make_model), the
+/// start's route, the free keys. Returns the free keys, canonical. Throws std::invalid_argument.
+std::vector<std::string> check_fit_request(const model::Case& c, const FitOptions& options);
 
 /// Fits `c`'s curve to `data`. Throws std::invalid_argument for bad input (free keys, range,
 /// too few rows in the range, options, a case make_model rejects); a start curve that fails

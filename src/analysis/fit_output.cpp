@@ -21,14 +21,16 @@ std::string cell(const std::optional<double>& v) {
 
 nlohmann::json fit_json(const FitResult& r) {
   nlohmann::json j;
+  const bool have_stats = r.stats.n > 0; // false: nothing was fitted (the start curve failed)
   bool contact = false;
   for (const FitValue& v : r.values) {
-    j[v.name] = {{"value", number(v.value)}, {"stderr", number(v.stderr_)}, {"start", number(v.start)}};
+    j[v.name] = {{"value", have_stats ? number(v.value) : nullptr}, {"stderr", number(v.stderr_)},
+                 {"start", number(v.start)}};
     contact = contact || v.name == "contact_offset_m";
   }
   if (!contact) j["contact_offset_m"] = {{"value", 0.0}, {"stderr", nullptr}, {"fixed", true}};
   j["free"] = r.free;
-  const bool have_stats = r.stats.n > 0;
+  j["route"] = r.start.contains("route") ? r.start["route"] : nlohmann::json(nullptr);
   j["range_m"] = have_stats ? nlohmann::json{number(r.range_m[0]), number(r.range_m[1])} : nlohmann::json(nullptr);
   j["points"] = r.stats.n;
   j["parameters"] = r.stats.k;

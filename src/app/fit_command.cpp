@@ -11,6 +11,7 @@
 #include "analysis/deformation_data.hpp"
 #include "analysis/fit.hpp"
 #include "app/commands.hpp"
+#include "app/curve_batch.hpp"
 #include "app/data_options.hpp"
 #include "app/progress_line.hpp"
 #include "app/run_folder.hpp"
@@ -27,10 +28,11 @@ namespace afm::app {
 namespace {
 
 struct FitCli {
-  std::string data, case_path, out, range, start = "estimate", route = "auto", jacobian = "fd";
+  std::vector<std::string> data;
+  std::string case_path, out, range, start = "estimate", route = "auto", jacobian = "fd";
   std::vector<std::string> free;
   bool fix_contact = false, plot = true, quiet = false;
-  int max_iterations = 50;
+  int max_iterations = 50, threads = 0;
   RunOverrides run;
   std::shared_ptr<DataCli> data_options = std::make_shared<DataCli>();
 };
@@ -61,10 +63,7 @@ void print_summary(const analysis::FitResult& r, const std::string& dir, double 
   std::printf("  wrote %s/fit.json, fit.csv\n", dir.c_str());
 }
 
-int run_fit(const FitCli& o) {
-  model::Case c = io::read_case(o.case_path);
-  apply_overrides(c, o.run);
-  const analysis::DeformationData data = analysis::read_deformation_data(o.data, c, deformation_options(*o.data_options));
+analysis::FitOptions fit_options(const FitCli& o, const model::Case& c) {
   analysis::FitOptions fo;
   fo.free = o.free;
   fo.fit_contact = !o.fix_contact;
@@ -80,6 +79,62 @@ int run_fit(const FitCli& o) {
   } else if (o.jacobian != "fd") {
     throw std::invalid_argument("--jacobian " + o.jacobian + ": allowed: fd, ift");
   }
+  return fo;
+}
+
+/// What fit.json holds besides fit_json: the data, the Jacobian, the solver.
+void describe_run(nlohmann::json& j, const FitCli& o, const analysis::DeformationData& data, const model::Case& c,
+                  const analysis::FitOptions& fo) {
+  j["case"] = o.case_path;
+  j["data"] = {{"source", data.source}, {"kind", data.kind}, {"rows", data.delta_c.size()}, {"notes", data.notes},
+               {"quantity", "Delta_C: cantilever travel from the contact point, both poles (as curve.csv's delta_c_m)"}};
+  if (!data.contact.is_null()) j["data"]["contact"] = data.contact;
+  j["jacobian"] = o.jacobian == "ift" ? "implicit-function theorem along the curve (sim::curve_derivatives)"
+                                      : "forward differences of whole curves, step 1e-4 in ln|p|";
+  j["solver"] = {{"solver", c.run.solver == model::SolverKind::Fem ? "fem" : "shooting"},
+                 {"integrator", c.run.integrator}, {"points", fo.curve_points}};
+}
+
+/// DATA is a folder or several files: one fit each, fits.csv and fits.json (app/curve_batch.hpp).
+int run_fit_batch(const FitCli& o, const std::vector<BatchFile>& files) {
+  model::Case c = io::read_case(o.case_path);
+  apply_overrides(c, o.run);
+  const analysis::FitOptions fo = fit_options(o, c);
+  const analysis::DeformationOptions dopt = deformation_options(*o.data_options);
+  BatchSpec spec;
+  spec.command = "fit";
+  spec.table = "fits";
+  spec.out = o.out;
+  spec.case_path = o.case_path;
+  spec.data = o.data;
+  spec.format_given = !o.data_options->format.empty();
+  spec.threads = o.threads;
+  spec.quiet = o.quiet;
+  const std::vector<std::string> free = analysis::check_fit_request(c, fo);
+  spec.properties = free;
+  spec.properties.push_back("contact_offset_m");
+  spec.metrics = {"r2", "rms_N", "noise_N", "noise_source", "reduced_chi2", "aic", "bic", "points", "parameters",
+                  "iterations", "curves", "failed_curves", "route"};
+  spec.ok_status = {"converged"};
+  spec.settings = {{"free", free}, {"fix_contact", o.fix_contact}, {"range", o.range}, {"start", o.start},
+                   {"route", o.route}, {"max_iterations", o.max_iterations}, {"jacobian", o.jacobian},
+                   {"points", fo.curve_points}};
+  const auto read = [&](const std::filesystem::path& p) { return analysis::read_deformation_data(p, c, dopt); };
+  const auto job = [&](const analysis::DeformationData& data) {
+    nlohmann::json j = analysis::fit_json(analysis::fit(data, c, fo));
+    describe_run(j, o, data, c, fo);
+    return j;
+  };
+  return run_batch(spec, files, read, job);
+}
+
+int run_fit(const FitCli& o) {
+  if (const auto files = batch_files(o.data)) return run_fit_batch(o, *files);
+  model::Case c = io::read_case(o.case_path);
+  apply_overrides(c, o.run);
+  const analysis::DeformationData data =
+      analysis::read_deformation_data(o.data[0], c, deformation_options(*o.data_options));
+  analysis::FitOptions fo = fit_options(o, c);
   RunFolder folder(o.out, {"fit.json", "fit.csv", "fit.png"});
   ProgressLine progress(!o.quiet && isatty(STDERR_FILENO), c.run.max_deformation);
   fo.progress = [&](int curves, int iteration, double rms) {
@@ -96,14 +151,7 @@ int run_fit(const FitCli& o) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json j = analysis::fit_json(r);
-  j["case"] = o.case_path;
-  j["data"] = {{"source", data.source}, {"kind", data.kind}, {"rows", data.delta_c.size()}, {"notes", data.notes},
-               {"quantity", "Delta_C: cantilever travel from the contact point, both poles (as curve.csv's delta_c_m)"}};
-  if (!data.contact.is_null()) j["data"]["contact"] = data.contact;
-  j["jacobian"] = o.jacobian == "ift" ? "implicit-function theorem along the curve (sim::curve_derivatives)"
-                                      : "forward differences of whole curves, step 1e-4 in ln|p|";
-  j["solver"] = {{"solver", c.run.solver == model::SolverKind::Fem ? "fem" : "shooting"},
-                 {"integrator", c.run.integrator}, {"points", fo.curve_points}};
+  describe_run(j, o, data, c, fo);
   j["seconds"] = secs;
   io::write_text_atomically(folder.path("fit.csv"), analysis::fit_csv(r));
   io::write_text_atomically(folder.path("fit.json"), j.dump(2) + "\n");
@@ -126,7 +174,9 @@ void add_fit_command(CLI::App& app) {
              "DIR/fit.json (estimates, standard errors, correlations, R^2, AIC, BIC, the chi^2 profile along the "
              "weakest direction, the spring constant's effect), DIR/fit.csv and DIR/fit.png. Exit code 0 converged, "
              "2 bad input, 3 failed or not converged (the reason is printed and in fit.json).");
-  sub->add_option("data", o->data, "DATA: two-column Delta_C,F CSV (units in the names) or an instrument file")->required();
+  sub->add_option("data", o->data, "DATA: two-column Delta_C,F CSV (units in the names) or an instrument file; a "
+                                   "folder of them, or several files, for one fit each: OUT/fits.csv, fits.json")
+      ->required();
   sub->add_option("--case", o->case_path, "case file: the model and the start of the fixed keys")->required()->check(CLI::ExistingFile);
   sub->add_option("--free", o->free, "case keys to fit, comma-separated (youngs_modulus, thickness, "
                                      "area_dilatation_modulus, bending_modulus, w0, ...)")
@@ -145,6 +195,7 @@ void add_fit_command(CLI::App& app) {
   sub->add_option("--points", o->run.points, "points of each simulated curve (default 40, not the case's [run] points)");
   sub->add_option("--tolerance", o->run.tolerance, "override [run] tolerance");
   add_data_options(sub, o->data_options);
+  sub->add_option("--threads,-j", o->threads, "a folder of curves: worker threads (default 0: the machine's hardware threads)");
   sub->add_flag("!--no-plot", o->plot, "do not call validation/plot_fit.py");
   sub->add_flag("--quiet,-q", o->quiet, "print nothing but errors and the reason a fit failed");
   sub->callback([o]() {
