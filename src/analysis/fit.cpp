@@ -28,7 +28,7 @@ void check_options(const FitOptions& o) {
     bad("--max-iterations " + std::to_string(o.max_iterations) + ": allowed: 1..10000");
   if (!(o.fd_step > 0 && o.fd_step <= 0.1)) bad("fit: finite-difference step " + std::to_string(o.fd_step) + ": allowed: (0, 0.1]");
   if (o.profile_points < 0 || o.profile_points > 20)
-    bad("fit: profile points " + std::to_string(o.profile_points) + ": allowed: 0..20");
+    bad("--profile-points " + std::to_string(o.profile_points) + ": allowed: 0..20");
   if (!(o.spring_constant_uncertainty >= 0 && o.spring_constant_uncertainty < 1))
     bad("fit: spring-constant uncertainty " + std::to_string(o.spring_constant_uncertainty) + ": allowed: [0, 1)");
   if (o.start != "estimate" && o.start != "case") bad("--start " + o.start + ": allowed: estimate, case");
@@ -130,7 +130,8 @@ FitResult fit(const DeformationData& data, const model::Case& c, const FitOption
   const std::size_t p = keys.size() + (o.fit_contact ? 1 : 0);
   const std::size_t need = std::max<std::size_t>(5, p + 3);
   if (rows.empty())
-    throw std::invalid_argument("--range: no row of " + data.source + " lies in [" + nm(from) + ", " + nm(to) +
+    throw std::invalid_argument("--range: no row of " + data.source + " lies in [" +
+                                (std::isfinite(from) ? nm(from) : "...") + ", " + (std::isfinite(to) ? nm(to) : "...") +
                                 "]; the data span Delta_C = " + nm(lo) + " .. " + nm(hi));
   auto count_check = [&](std::size_t n, const std::string& what) {
     if (n < need)

@@ -32,7 +32,7 @@ struct FitCli {
   std::string case_path, out, range, start = "estimate", route = "auto", jacobian = "fd";
   std::vector<std::string> free;
   bool fix_contact = false, plot = true, quiet = false;
-  int max_iterations = 50, threads = 0;
+  int max_iterations = 50, threads = 0, profile_points = 4;
   RunOverrides run;
   std::shared_ptr<DataCli> data_options = std::make_shared<DataCli>();
 };
@@ -69,6 +69,7 @@ analysis::FitOptions fit_options(const FitCli& o, const model::Case& c) {
   fo.fit_contact = !o.fix_contact;
   if (!o.range.empty()) fo.range = analysis::parse_range(o.range, "--range");
   fo.max_iterations = o.max_iterations;
+  fo.profile_points = o.profile_points;
   fo.start = o.start;
   fo.route = o.route;
   fo.curve_points = o.run.points.empty() ? kCurvePoints : c.run.points;
@@ -117,7 +118,7 @@ int run_fit_batch(const FitCli& o, const std::vector<BatchFile>& files) {
                   "iterations", "curves", "failed_curves", "route"};
   spec.ok_status = {"converged"};
   spec.settings = {{"free", free}, {"fix_contact", o.fix_contact}, {"range", o.range}, {"start", o.start},
-                   {"route", o.route}, {"max_iterations", o.max_iterations}, {"jacobian", o.jacobian},
+                   {"route", o.route}, {"max_iterations", o.max_iterations}, {"profile_points", o.profile_points}, {"jacobian", o.jacobian},
                    {"points", fo.curve_points}};
   const auto read = [&](const std::filesystem::path& p) { return analysis::read_deformation_data(p, c, dopt); };
   const auto job = [&](const analysis::DeformationData& data) {
@@ -186,6 +187,8 @@ void add_fit_command(CLI::App& app) {
   sub->add_flag("--fix-contact", o->fix_contact, "no contact-point shift: F_model(Delta_C) instead of F_model(Delta_C + d0)");
   sub->add_option("--out,-o", o->out, "output directory")->required();
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations (1..10000, default 50)");
+  sub->add_option("--profile-points", o->profile_points, "curves of the chi^2 profile along the weakest direction, at "
+                                                         "+-1, +-2, ... sigma (0..20, default 4; 0: no profile)");
   sub->add_option("--start", o->start, "estimate (the paper's estimators, else the case's values) | case");
   sub->add_option("--route", o->route, "the estimators' route for the start (afmshell estimate --route)");
   sub->add_option("--jacobian", o->jacobian, "fd (forward differences of whole curves, default) | ift (the curve's "
