@@ -4,6 +4,7 @@
 // milliseconds. The FEM-generated cases are tests/test_diagnose_slow.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -181,6 +182,9 @@ TEST(DiagnoseVerdict, CantileverComplianceIsNamedAndRecovered) {
   EXPECT_GT(top.rms_before_N, 1.3 * d.noise_N);
   const analysis::Diagnosis both = run(law_data(me));
   EXPECT_EQ(both.verdict, "none") << both.verdict_reason;
+  // ... and says so: the compliance is among what "none" does not exclude
+  EXPECT_NE(std::find(both.absorbed_by_base.begin(), both.absorbed_by_base.end(), "cantilever_compliance"),
+            both.absorbed_by_base.end());
 }
 
 TEST(DiagnoseVerdict, ForceBaselineIsNamed) {

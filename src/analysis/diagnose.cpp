@@ -424,6 +424,16 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
         r.confounded_with = best->effect;
         d.notes.push_back(r.effect + " fits as well as " + best->effect + " (chi^2 within 2): not separable on this curve");
       }
+  // what a "none" (or a named effect) cannot exclude: candidates the base keys absorb here
+  for (const CandidateResult& r : d.ranking)
+    if ((r.status == "converged" || r.status == "not-converged") && !r.separable && r.effect != d.verdict)
+      d.absorbed_by_base.push_back(r.effect);
+  if (!d.absorbed_by_base.empty()) {
+    std::string list;
+    for (const std::string& e : d.absorbed_by_base) list += (list.empty() ? "" : ", ") + e;
+    d.notes.push_back("not excluded by this verdict: " + list + " (their parameters correlate with the base keys at "
+                      "|rho| > 0.95 on this curve, so the fitted base values would carry them)");
+  }
   d.status = "ok";
   d.reason = d.base.reason;
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

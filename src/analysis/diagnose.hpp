@@ -103,6 +103,7 @@ struct Diagnosis {
   FitResult trusted, base;              ///< base fit on the trusted part; base over the whole curve
   std::vector<CandidateResult> ranking; ///< best first; skipped last
   std::vector<std::string> notes;
+  std::vector<std::string> absorbed_by_base; ///< fitted candidates not separable from the base keys
   double seconds = 0;
 };
 

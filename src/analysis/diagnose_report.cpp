@@ -68,6 +68,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
   j["trusted_fit"] = fit_json(d.trusted);
   j["base_fit"] = fit_json(d.base);
   j["notes"] = d.notes;
+  j["absorbed_by_base"] = d.absorbed_by_base;
   j["seconds"] = finite(d.seconds);
   return j;
 }
@@ -75,6 +76,11 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
 std::string diagnosis_markdown(const Diagnosis& d) {
   std::ostringstream s;
   s << "# Gap diagnosis\n\n**Verdict: " << d.verdict << "**. " << d.verdict_reason << ".\n\n";
+  if (!d.absorbed_by_base.empty()) {
+    s << "This verdict does not exclude:";
+    for (const std::string& e : d.absorbed_by_base) s << " " << e;
+    s << " (not separable from the base parameters on this curve: the fitted base values would carry them).\n\n";
+  }
   if (const CandidateResult* t = top(d)) {
     s << "In the gap range the residual rms goes from " << g(t->rms_before_N) << " N (" << g(t->rms_before_N / d.noise_N, "%.2f")
       << "x the noise floor) to " << g(t->rms_after_N) << " N (" << g(t->rms_after_N / d.noise_N, "%.2f")
