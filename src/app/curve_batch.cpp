@@ -37,9 +37,13 @@ std::string text_cell(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
   std::replace(s.begin(), s.end(), '\r', ' ');
   if (s.find_first_of(",\"") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
+  std::string q(1, '"');
+  for (char c : s) {
+    if (c == '"') q.push_back('"');
+    q.push_back(c);
+  }
+  q.push_back('"');
+  return q;
 }
 
 std::string cell(const nlohmann::json& v) {
@@ -140,10 +144,14 @@ std::string batch_csv(const std::vector<nlohmann::json>& records, const std::vec
   for (const auto& c : batch_columns(records, properties, metrics)) out += (out.empty() ? "" : ",") + c;
   out += "\n";
   for (const auto& r : records) {
-    out += cell(field(r, "file")) + "," + cell(field(r, "status")) + "," + cell(field(r, "reason"));
-    for (const auto& p : props) out += "," + cell(field(r, p, "value")) + "," + cell(field(r, p, "stderr"));
-    for (const auto& m : metrics) out += "," + cell(field(r, m));
-    out += "\n";
+    std::vector<nlohmann::json> cells{field(r, "file"), field(r, "status"), field(r, "reason")};
+    for (const auto& p : props) cells.push_back(field(r, p, "value")), cells.push_back(field(r, p, "stderr"));
+    for (const auto& m : metrics) cells.push_back(field(r, m));
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i) out.push_back(',');
+      out.append(cell(cells[i]));
+    }
+    out.push_back('\n');
   }
   return out;
 }
