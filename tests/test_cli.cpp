@@ -78,6 +78,31 @@ TEST(Cli, GoodCaseWritesFiniteCurve) {
   EXPECT_TRUE(meta["buckling"].is_null());
 }
 
+// The approach branch of an adhesive case (the film's pull before the zero-force point) is
+// written beside the contact branch: Delta_C < 0, increasing towards contact, F <= 0.
+TEST(Cli, AdhesiveCaseWritesItsApproachBranch) {
+  std::string out;
+  const std::string dir = tmpdir() + "/approach";
+  ASSERT_EQ(run("curve " + write_case("approach", kGood) + " --out " + dir + " --no-plot -q", out), 0) << out;
+  std::istringstream csv(slurp(dir + "/approach.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("z_cs_m,delta_c_m,force_N,", 0), 0u) << line;
+  int rows = 0;
+  double previous = -1e300;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string z, d, f;
+    std::getline(row, z, ','), std::getline(row, d, ','), std::getline(row, f, ',');
+    const double delta = std::stod(d), force = std::stod(f);
+    EXPECT_LT(delta, 0.0) << line;
+    EXPECT_GT(delta, previous) << line;
+    EXPECT_LE(force, 0.0) << line;
+    previous = delta, ++rows;
+  }
+  EXPECT_GE(rows, 3);
+}
+
 TEST(Cli, FailingCurveEndsWithAReasonAndNoNaN) {
   // Two equal segments cannot hold a thin shell's bending layers: the solve fails at once.
   std::string body = kGood;

@@ -44,8 +44,8 @@ struct CurveOptions {
   std::string derivatives; ///< KEY[,KEY...]: dF_d<KEY> columns
 };
 
-const std::vector<std::string> kOwned{"curve.csv", "asymptotes.csv", "metadata.json", "shapes", "curve.png",
-                                      "shapes.png"};
+const std::vector<std::string> kOwned{"curve.csv", "approach.csv", "asymptotes.csv", "metadata.json", "shapes",
+                                      "curve.png", "shapes.png"};
 
 /// Set by SIGINT / SIGTERM during the path following: the curve stops at its next solve and
 /// what it has is written (a second signal ends the process: the handlers reset themselves).
@@ -105,7 +105,8 @@ void print_summary(const std::string& dir, const model::Model& m, const path::Fo
   if (curve.curvature_sign_change.found)
     std::printf("  pole curvature changes sign at Delta_C = %.1f nm (not a buckling point)\n",
                 curve.curvature_sign_change.delta_c * L * 1e9);
-  std::printf("  wrote %s/curve.csv, asymptotes.csv, metadata.json, shapes/ (%zu)\n", dir.c_str(), shapes);
+  std::printf("  wrote %s/curve.csv, %sasymptotes.csv, metadata.json, shapes/ (%zu)\n", dir.c_str(),
+              curve.approach.empty() ? "" : "approach.csv, ", shapes);
 }
 
 /// Draws the staged run; a failed plot is said on stderr and leaves the exit code alone.
@@ -191,6 +192,7 @@ int run_curve(CurveOptions o) {
 
   io::write_curve_csv(folder.path("curve.csv"), m, curve, extra);
   io::write_asymptotes_csv(folder.path("asymptotes.csv"), m, curve);
+  if (!curve.approach.empty()) io::write_approach_csv(folder.path("approach.csv"), m, curve);
   std::vector<std::string> shape_files;
   std::size_t shapes_written = 0;
   for (const auto& snap : profiles) {

@@ -175,6 +175,19 @@ void write_curve_csv(const std::string& path, const model::Model& m, const path:
   write_text_atomically(path, os.str());
 }
 
+void write_approach_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c) {
+  std::ostringstream os;
+  const auto& cols = curve_columns();
+  for (size_t i = 0; i < cols.size(); ++i) os << (i ? "," : "") << cols[i];
+  os << "\n";
+  for (const auto& p : c.approach) {
+    const auto row = curve_row(m, p);
+    check_finite(row, path);
+    os << format_row(row) << "\n";
+  }
+  write_text_atomically(path, os.str());
+}
+
 nlohmann::json snapshots_metadata(const model::Model& m, const std::vector<path::Snapshot>& snaps,
                                   const std::vector<std::string>& files) {
   using nlohmann::json;

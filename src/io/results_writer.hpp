@@ -32,6 +32,10 @@ struct ExtraColumn {
   std::vector<double> values;
 };
 
+/// approach.csv: the approach branch before the zero-force point (Delta_C < 0: the film's
+/// attraction before contact), curve_columns(), in the order traced (from far to the contact).
+void write_approach_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c);
+
 /// curve.csv: curve_columns() and then `extra` in order (e.g. dF_d<KEY> of --derivatives).
 void write_curve_csv(const std::string& path, const model::Model& m, const path::ForceCurve& c,
                      const std::vector<ExtraColumn>& extra = {});
