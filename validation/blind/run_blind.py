@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Blind validation of `afmshell diagnose` (issue 13 item 3; docs/diagnosis.md).
 
-Synthetic measurements are generated with the FEM (`afmshell curve --solver fem`); the
+Synthetic measurements are generated with the FEM (`afmshell curve --solver fem`, its
+approach.csv before contact where the film pulls the shell); the
 diagnosis runs the shooting solver and is never told the effect. Each case draws, from its
 seed, a shell, an effect and its parameter from the library's physical range, noise of 1-3 %
 of F_max and a 20-row baseline before contact; controls carry no effect. Measurement effects are
@@ -25,10 +26,24 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SHELLS = {  # name: (case file, has gas)
-    "lipid": ("cases/definity_fig7.toml", True),
-    "polymer": ("cases/teaching_reissner.toml", False),
+SHELLS = {  # name: (case file, has gas, max_deformation override)
+    "lipid": ("cases/definity_fig7.toml", True, None),
+    "polymer": ("cases/teaching_reissner.toml", False, None),
+    "capsule": ("cases/teaching_cubic.toml", False, "600 nm"),  # liquid core, the cubic upturn (16b)
 }
+
+
+def shell_case(work, shell):
+    """The shell's case file, with its max_deformation override written into `work`."""
+    case, _, reach = SHELLS[shell]
+    if not reach:
+        return case
+    path = os.path.join(work, "shell_%s.toml" % shell)
+    with open(os.path.join(ROOT, case)) as f:
+        text = "".join('max_deformation = "%s"\n' % reach if l.startswith("max_deformation") else l for l in f)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
 EFFECTS = ["none", "cantilever_compliance", "contact_offset", "force_baseline", "sensitivity_scale", "gas_leakage"]
 
 
@@ -43,7 +58,13 @@ def fem_curve(afm, case, work, tag, extra):
         rows = list(csv.DictReader(f))
     d = [float(r["delta_c_m"]) for r in rows]
     F = [float(r["force_N"]) for r in rows]
-    return d, F
+    approach = ([], [])  # the FEM's approach branch (Delta_C < 0), when the film pulls before contact
+    if os.path.exists(os.path.join(out, "approach.csv")):
+        with open(os.path.join(out, "approach.csv")) as f:
+            for r in csv.DictReader(f):
+                approach[0].append(float(r["delta_c_m"]))
+                approach[1].append(float(r["force_N"]))
+    return d, F, approach
 
 
 def interp(xs, ys, x):
@@ -80,11 +101,12 @@ def measured(params, d, F):
 
 def make_case(afm, work, i, rng, args):
     shell = rng.choice(args.shells.split(","))
-    case, gas = SHELLS[shell]
+    gas = SHELLS[shell][1]
+    case = shell_case(work, shell)
     effects = [e for e in EFFECTS if e != "gas_leakage" or (gas and args.physical)]
     effect = "none" if i % 4 == 0 else rng.choice(effects[1:])
     extra = ["--elements", str(args.elements)] if args.elements else []
-    d, F = fem_curve(afm, case, work, shell, extra)
+    d, F, approach = fem_curve(afm, case, work, shell, extra)
     dmax, fmax = d[-1], max(F)
     params = draw(rng, effect, dmax, fmax)
     if effect == "gas_leakage":
@@ -93,14 +115,17 @@ def make_case(afm, work, i, rng, args):
             text = f.read().replace("polytropic_exponent = 1.07", "polytropic_exponent = %.6f" % params["polytropic_exponent"])
         with open(cfile, "w") as f:
             f.write(text)
-        d, F = fem_curve(afm, cfile, work, "%s_gas%03d" % (shell, i), extra)
+        d, F, approach = fem_curve(afm, cfile, work, "%s_gas%03d" % (shell, i), extra)
     noise = rng.uniform(0.01, 0.03) * fmax
     rows = []
     top = 0.95 * dmax
-    for j in range(20):  # baseline before contact
+    for j in range(20):  # before contact: the FEM's approach branch (F = 0 beyond it, or without one)
         x = -0.1 * dmax * (20 - j) / 20
-        _, Fm = measured({**params, "cantilever_stiffness": None}, x, 0.0)
-        rows.append((x + params.get("contact_offset", 0.0), Fm + rng.gauss(0, noise)))
+        f0 = 0.0
+        if approach[0] and x >= approach[0][0]:
+            f0 = interp(approach[0] + [0.0], approach[1] + [F[0]], x)
+        xm, Fm = measured(params, x, f0)
+        rows.append((xm, Fm + rng.gauss(0, noise)))
     for j in range(1, 81):
         x = top * j / 80
         f = interp(d, F, x)
@@ -149,8 +174,21 @@ def main():
     ap.add_argument("--loo", action="store_true", help="leave-one-out runs on the cases with an effect")
     ap.add_argument("--physical", action="store_true", help="physical candidates and gas_leakage cases (slow)")
     ap.add_argument("--work", default="/tmp/afm_blind")
+    ap.add_argument("--results", action="append", default=None,
+                    help="results file(s) (default validation/blind/results.json); with --report-only several are merged")
+    ap.add_argument("--markdown", default=os.path.join(HERE, "RESULTS.md"))
+    ap.add_argument("--report-only", action="store_true", help="rewrite RESULTS.md from results.json (the same other arguments)")
+    ap.add_argument("--seconds", type=float, default=0.0, help="with --report-only: the run's wall time")
     ap.add_argument("--shells", default="polymer", help="comma-separated: polymer, lipid (lipid: ~10 min a diagnosis on a loaded machine)")
     args = ap.parse_args()
+    args.results = args.results or [os.path.join(HERE, "results.json")]
+    if args.report_only:
+        merged = []
+        for path in args.results:
+            with open(path) as f:
+                merged += json.load(f)
+        write_results(merged, args, args.seconds)
+        return 0
     os.makedirs(args.work, exist_ok=True)
     rng = random.Random(args.seed)
     cases, t0 = [], time.time()
@@ -176,8 +214,9 @@ def main():
 
 
 def write_results(cases, args, secs):
-    with open(os.path.join(HERE, "results.json"), "w") as f:
-        json.dump(cases, f, indent=1)
+    if not args.report_only:
+        with open(args.results[0], "w") as f:
+            json.dump(cases, f, indent=1)
     labels = sorted({c["effect"] for c in cases} | {c["verdict"] for c in cases})
     eff = [c for c in cases if c["effect"] != "none"]
     ctl = [c for c in cases if c["effect"] == "none"]
@@ -203,23 +242,31 @@ def write_results(cases, args, secs):
         L.append("- leave-one-out: \"unexplained\" in %d/%d, \"none\" in %d, a wrong effect in %d" % (
             sum(c["loo_verdict"] == "unexplained" for c in loo), len(loo), sum(c["loo_verdict"] == "none" for c in loo),
             sum(c["loo_verdict"] not in ("unexplained", "none") for c in loo)))
+    insep = [c for c in eff if c.get("separable") is False]
+    if insep:
+        hit = sum(c["verdict"] == c["effect"] for c in insep)
+        L.append("- the true effect reported not separable from the base parameters on its curve (|rho| > 0.95 or J^T J "
+                 "singular): %d of %d cases, of which %d found; top-1 on the others %d/%d" % (
+                     len(insep), len(eff), hit, top1 - hit, len(eff) - len(insep)))
     L += ["", "## Confusion matrix (rows: true effect, columns: verdict)", "",
           "| true \\ verdict | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
     for t in labels:
         if not any(c["effect"] == t for c in cases):
             continue
         L.append("| %s | " % t + " | ".join(str(sum(c["effect"] == t and c["verdict"] == v for c in cases)) for v in labels) + " |")
-    L += ["", "## Cases", "", "| # | shell | true effect | parameters (true) | verdict | recovered | rms after / noise | base chi2/dof | onset [nm] | s |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+    L += ["", "## Cases", "", "| # | shell | true effect | parameters (true) | verdict | recovered | separable | rms after / noise | base chi2/dof | leave-one-out | onset [nm] | s |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         p = ", ".join("%s=%.3g" % kv for kv in c["params"].items())
         r = ", ".join("%s=%.3g" % kv for kv in (c.get("recovered") or {}).items())
-        L.append("| %d | %s | %s | %s | %s%s | %s | %s | %s | %s | %.0f |" % (
+        L.append("| %d | %s | %s | %s | %s%s | %s | %s | %s | %s | %s | %s | %.0f |" % (
             c["id"], c["shell"], c["effect"], p, c["verdict"], "" if c["verdict"] == c["effect"] else " **miss**", r,
+            {True: "yes", False: "no"}.get(c.get("separable"), "-"),
             "%.2f" % c["rms_after_over_noise"] if "rms_after_over_noise" in c else "-",
             "%.2f" % c["base_chi2_dof"] if c.get("base_chi2_dof") is not None else "-",
+            c.get("loo_verdict", "-"),
             "%.0f" % (c["onset_m"] * 1e9) if c.get("onset_m") is not None else "-", c["seconds"]))
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as f:
+    with open(args.markdown, "w") as f:
         f.write("\n".join(L) + "\n")
 
 
