@@ -19,9 +19,10 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using afm::io::Dimension;
   if (size == 0) return 0;
-  constexpr Dimension kDims[] = {Dimension::Length, Dimension::Pressure, Dimension::Tension,
-                                 Dimension::Energy, Dimension::Force,    Dimension::Dimensionless};
-  const Dimension d = kDims[data[0] % 6];
+  constexpr Dimension kDims[] = {Dimension::Length, Dimension::Pressure,      Dimension::Tension,
+                                 Dimension::Energy, Dimension::Force,         Dimension::Dimensionless,
+                                 Dimension::Compliance, Dimension::Time};
+  const Dimension d = kDims[data[0] % (sizeof kDims / sizeof kDims[0])];
   const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
   FUZZ_CHECK(!afm::io::dimension_name(d).empty(), "empty dimension name");
   FUZZ_CHECK(!afm::io::accepted_units(d).empty(), "empty list of accepted units");
