@@ -37,7 +37,7 @@ struct CurveOptions {
   std::string case_path;
   std::string out_dir;
   RunOverrides run;
-  double solve_timeout = 300; ///< seconds without a finished solve before the run ends (0: none)
+  double solve_timeout = -1; ///< overrides [run] solve_time_limit where >= 0 [s]
   bool plot = true;
   bool quiet = false;
   bool verbose = false;
@@ -123,6 +123,7 @@ void plot(const RunFolder& folder, bool quiet) {
 int run_curve(CurveOptions o) {
   model::Case c = io::read_case(o.case_path);
   apply_overrides(c, o.run);
+  if (o.solve_timeout >= 0) c.run.solve_time_limit = o.solve_timeout;
   const model::Model m = model::make_model(c);
   const std::vector<std::string> dkeys = sim::parse_key_list(o.derivatives, c, "--derivatives");
   nlohmann::json settings;
@@ -139,9 +140,12 @@ int run_curve(CurveOptions o) {
 
   const double L = m.scales.length, Fs = m.scales.force();
   path::PathSettings ps = sim::path_settings(c, m);
-  auto watchdog = std::make_unique<Watchdog>(o.solve_timeout, [&] {
-    std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve finished within %g s (--solve-timeout); "
-                         "nothing written to %s\n", o.solve_timeout, folder.dir().c_str());
+  // The solvers end a solve at solve_time_limit themselves (path::SolveInterrupt) and the curve
+  // so far is written; the watchdog is the last resort for one stuck inside a single pass.
+  const double last_resort = c.run.solve_time_limit > 0 ? 2.0 * c.run.solve_time_limit + 30.0 : 0.0;
+  auto watchdog = std::make_unique<Watchdog>(last_resort, [&] {
+    std::fprintf(stderr, "\nafmshell curve: stopped: no equilibrium solve returned within %g s (twice "
+                         "solve_time_limit + 30 s); nothing written to %s\n", last_resort, folder.dir().c_str());
     folder.abandon();
   });
   ProgressLine progress(!o.quiet && isatty(STDERR_FILENO), c.run.max_deformation);
@@ -257,8 +261,9 @@ void add_curve_command(CLI::App& app) {
                   "override [run] time_limit: stop the path following after this wall time, e.g. 90, \"90 s\", "
                   "\"5 min\" (0 = no budget); the curve so far is written, marked stopped, exit code 3");
   sub->add_option("--solve-timeout", opts->solve_timeout,
-                  "seconds one equilibrium solve may take before the run stops with exit code 3 (0 = no bound; "
-                  "default 300)")
+                  "override [run] solve_time_limit: seconds one equilibrium solve may take; the solve is ended, "
+                  "the curve so far written, exit code 3 (0 = no bound; default 120). A solve that does not "
+                  "return within twice that plus 30 s ends the process and writes nothing")
       ->check(CLI::Range(0.0, 1e6));
   sub->add_option("--derivatives", opts->derivatives,
                   "KEY[,KEY...]: add columns dF_d<KEY> to curve.csv, the derivative of the force at fixed Delta_C "

@@ -50,6 +50,8 @@ void apply_overrides(model::Case& c, const RunOverrides& o) {
   if (!o.elements.empty()) c.run.segments = integer("elements", o.elements);
   if (!o.max_solves.empty()) c.run.max_solves = integer("max-solves", o.max_solves);
   if (!o.time_limit.empty()) c.run.time_limit = io::parse_quantity(o.time_limit, io::Dimension::Time, "--time-limit");
+  if (!o.solve_time_limit.empty())
+    c.run.solve_time_limit = io::parse_quantity(o.solve_time_limit, io::Dimension::Time, "--solve-time-limit");
   io::check_run(c.run, [&](std::string_view key) {
     if (key == "points" && !o.points.empty()) return "--points " + o.points;
     if (key == "tolerance" && !o.tolerance.empty()) return "--tolerance " + o.tolerance;
@@ -57,6 +59,7 @@ void apply_overrides(model::Case& c, const RunOverrides& o) {
     if (key == "segments" && !o.segments.empty()) return "--segments " + o.segments;
     if (key == "max_solves" && !o.max_solves.empty()) return "--max-solves " + o.max_solves;
     if (key == "time_limit" && !o.time_limit.empty()) return "--time-limit " + o.time_limit;
+    if (key == "solve_time_limit" && !o.solve_time_limit.empty()) return "--solve-time-limit " + o.solve_time_limit;
     return "case file " + c.source + ": [run] " + std::string(key) + " (with the command line's --solver)";
   });
 }

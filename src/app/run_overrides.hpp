@@ -10,6 +10,7 @@ struct RunOverrides {
   std::string solver, integrator, continuation; ///< empty: the case's
   std::string points, tolerance, segments, elements; ///< as typed; empty: the case's
   std::string max_solves, time_limit;                ///< the run's budget, as typed ("90 s", "5 min")
+  std::string solve_time_limit;                      ///< the bound of one solve, as typed
 };
 
 /// Applies `o` to `c.run`. Throws std::invalid_argument naming the option, the value and what is

@@ -465,6 +465,10 @@ path::SolveSummary FemSolver::solve(const path::Control& c, Eigen::VectorXd& u) 
   for (int it = 0; it < set_.max_iterations; ++it) {
     sum.iterations = it;
     sum.residual = F.cwiseProduct(D).lpNorm<Eigen::Infinity>();
+    if (interrupted()) {
+      sum.message = "fem: " + interrupt()->message();
+      return sum;
+    }
     // Each equation is resolved to ftol or to its roundoff floor, whichever is larger: the floor
     // of row i is ~ eps sum_j |J_ij| |x_j| (bending makes it grow like kb^ E^3: the second
     // derivatives of the splines are sums of O(E^2) terms that cancel to O(1)).

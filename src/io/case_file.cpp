@@ -532,7 +532,8 @@ WallSpec read_substrate(const Section& s, const WallSpec& cantilever) {
 // [run]
 
 const Keys kRunKeys{"max_deformation", "max_force", "points",    "solver",     "integrator", "tolerance",
-                    "segments",        "snapshots", "continuation", "max_solves", "time_limit"};
+                    "segments",        "snapshots", "continuation", "max_solves", "time_limit",
+                    "solve_time_limit"};
 
 /// A count as the file wrote it; out-of-int values are left to check_run() as the nearest bound.
 int read_int(const Section& s, std::string_view key, int fallback) {
@@ -555,6 +556,7 @@ void read_numerics(const Section& s, RunSpec& run) {
   run.segments = read_int(s, "segments", run.segments);
   run.max_solves = read_int(s, "max_solves", run.max_solves);
   run.time_limit = s.quantity("time_limit", Dimension::Time).value_or(run.time_limit);
+  run.solve_time_limit = s.quantity("solve_time_limit", Dimension::Time).value_or(run.solve_time_limit);
   check_run(run, [&](std::string_view key) {
     return s.where(key) + " = " + (s.has(key) ? s.value(key) : std::string("(default)"));
   });
@@ -695,6 +697,9 @@ void check_run(const model::RunSpec& run, const RunWhere& where) {
   require("max_solves", run.max_solves >= 0, "must be 0 (no budget) or a positive number of solves");
   require("time_limit", std::isfinite(run.time_limit) && run.time_limit >= 0 && run.time_limit <= 1e9,
           "must be 0 (no budget) or a positive time up to 1e9 s");
+  require("solve_time_limit",
+          std::isfinite(run.solve_time_limit) && run.solve_time_limit >= 0 && run.solve_time_limit <= 1e9,
+          "must be 0 (no bound) or a positive time up to 1e9 s");
   if (run.solver == model::SolverKind::Fem)
     require("segments", run.segments == 0 || (run.segments >= 4 && run.segments <= 20000),
             "must be 0 (the default 400) or in 4..20000 (FEM elements, solver fem)");

@@ -300,6 +300,7 @@ nlohmann::json metadata(const model::Case& cs, const model::Model& m, const path
                                "failed, 4 solved only by the solver's fallback mode; 0 a clean solve"}};
   const auto bound = [](auto v) { return v > 0 ? json(v) : json(nullptr); };
   j["budget"] = {{"max_solves", bound(cs.run.max_solves)}, {"time_limit_s", bound(cs.run.time_limit)},
+                 {"solve_time_limit_s", bound(cs.run.solve_time_limit)},
                  {"stopped_by", c.budget_stop == path::BudgetStop::None ? json(nullptr)
                                                                         : json(path::budget_stop_name(c.budget_stop))}};
   return j;

@@ -62,6 +62,9 @@ struct RunSpec {
   std::vector<double> snapshots; ///< Delta_C values [m] at which shapes are written (the reader puts 4 evenly spaced ones when the key is absent; empty: none)
   int max_solves = 0;           ///< budget of equilibrium solves of the path following; 0: none
   double time_limit = 0.0;      ///< budget of wall time of the path following [s]; 0: none
+  /// Wall time one equilibrium solve may take [s] (0: none), checked inside the solve: a Newton
+  /// solve on slow integrations ends there instead of holding a fit or a sweep for minutes.
+  double solve_time_limit = 120.0;
 };
 
 /// [effects]: what the base model leaves out, each key absent = off = the base model exactly

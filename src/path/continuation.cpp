@@ -13,7 +13,9 @@ namespace {
 class Tracer {
  public:
   Tracer(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s, RunBudget& budget)
-      : solver_(solver), m_(m), s_(s), p_(s.policy), budget_(budget) {}
+      : solver_(solver), m_(m), s_(s), p_(s.policy), budget_(budget) {
+    solver_.set_interrupt(&budget_.interrupt());
+  }
 
   ForceCurve run();
 
@@ -409,6 +411,7 @@ bool Tracer::approach_by_wall_homotopy() {
     const model::Model mt = blend_cantilever(m_, tn);
     std::unique_ptr<EquilibriumSolver> st = tn < 1.0 ? s_.solver_for(mt) : nullptr;
     EquilibriumSolver& solver = st ? *st : solver_;
+    solver.set_interrupt(&budget_.interrupt());
     Eigen::VectorXd u = state.u;
     solver.shift_cantilever(u, mt.cantilever.apex_offset() - offset);
     if (!budget_.take()) {
@@ -652,6 +655,11 @@ bool Tracer::run_arclength_branch() {
 
 ForceCurve trace_curve(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s) {
   RunBudget budget(s.budget);
+  // The solver outlives the budget whose interrupt the Tracer hands it.
+  struct Release {
+    EquilibriumSolver& s;
+    ~Release() { s.set_interrupt(nullptr); }
+  } release{solver};
   Tracer t(solver, m, s, budget);
   return t.run();
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 #include <Eigen/Dense>
+#include "path/run_budget.hpp"
 
 namespace afm::path {
 
@@ -113,6 +114,17 @@ class EquilibriumSolver {
   virtual std::unique_ptr<Linearisation> linearise(const Control& /*c*/, const Eigen::VectorXd& /*u*/) {
     return nullptr;
   }
+  /// The bound on the solve in progress that solve() polls (path/run_budget.hpp); nullptr: none.
+  /// The caller keeps it alive while set (path::trace_curve sets and clears it).
+  void set_interrupt(const SolveInterrupt* i) { interrupt_ = i; }
+  const SolveInterrupt* interrupt() const { return interrupt_; }
+
+ protected:
+  /// True where the solve in progress must end now (its message: interrupt()->message()).
+  bool interrupted() const { return interrupt_ && interrupt_->tripped(); }
+
+ private:
+  const SolveInterrupt* interrupt_ = nullptr;
 };
 
 } // namespace afm::path

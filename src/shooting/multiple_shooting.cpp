@@ -337,8 +337,9 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     bad.message = "arclength control needs an origin and a non-zero direction of " + std::to_string(n_) + " unknowns";
     return bad;
   }
+  // An interrupt is fatal to KINSOL (< 0): the solve ends at this pass, in either mode.
   auto evaluate_at = [&](const Eigen::VectorXd& us, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh) {
-    return evaluate(c, us, F, J, fresh);
+    return interrupted() ? -1 : evaluate(c, us, F, J, fresh);
   };
   // The fast mode first; where it fails, the accurate mode from the same guess. A residual pass
   // is accurate to its own tolerance times the growth of errors across a segment (thin shells:
@@ -350,6 +351,10 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
   if (!always_accurate_) {
     ShootingEquations fast(evaluate_at, sigma_u_, have_propagators_, false);
     s = kinsol_solve(fast, x, set_.newton, fz, &work_);
+  }
+  if (!s.ok && interrupted()) {
+    s.message = interrupt()->message();
+    return s;
   }
   if (!s.ok) {
     const std::string fast_message = s.message;
@@ -365,7 +370,8 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
       ++work_.accurate_rescues;
       if (work_.accurate_rescues >= set_.accurate_after_rescues) always_accurate_ = true;
     }
-    if (!s.ok && !always_accurate_) s.message += "; residuals of the states alone before: " + fast_message;
+    if (!s.ok && interrupted()) s.message = interrupt()->message();
+    else if (!s.ok && !always_accurate_) s.message += "; residuals of the states alone before: " + fast_message;
   }
   if (s.ok) {
     u = x.cwiseProduct(sigma_u_);

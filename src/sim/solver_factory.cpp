@@ -68,6 +68,7 @@ path::PathSettings path_settings(const model::Case& c, const model::Model& m) {
   ps.solver_for = homotopy_solvers(c);
   ps.budget.max_solves = c.run.max_solves;
   ps.budget.time_limit = c.run.time_limit;
+  ps.budget.solve_time_limit = c.run.solve_time_limit;
   return ps;
 }
 
