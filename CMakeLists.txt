@@ -60,6 +60,22 @@ target_link_libraries(afmshell PRIVATE afm_core CLI11::CLI11)
 target_compile_options(afmshell PRIVATE -Wall -Wextra)
 target_compile_definitions(afmshell PRIVATE AFM_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/validation/plot_curve.py")
 
+# `afmshell sweep` under mpirun/srun splits the points over the ranks (src/app/sweep_mpi.*,
+# docs/sweeps.md) where MPI is found; never in the instrumented builds. Without it the sweep
+# runs on one process as before and refuses a multi-rank launch.
+option(AFM_MPI "Link afmshell with MPI where found (afmshell sweep under mpirun)" ON)
+if(AFM_MPI AND NOT AFM_SANITIZE AND NOT AFM_FUZZ)
+  set(MPI_CXX_SKIP_MPICXX ON) # the C API only, not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(afmshell PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(afmshell PRIVATE AFM_HAVE_MPI)
+    message(STATUS "afmshell sweep: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
+  else()
+    message(STATUS "afmshell sweep: MPI not found, built without it")
+  endif()
+endif()
+
 option(AFM_BUILD_TESTS "Build the test suite" ON)
 if(AFM_BUILD_TESTS)
   enable_testing()

@@ -11,6 +11,8 @@ pkgs=(build-essential cmake pkg-config
       # libzip's CMake package names its tools' binaries, and find_package(libzip) fails
       # without them (Debian 12 packages them apart from libzip-dev)
       zipcmp zipmerge ziptool
+      # MPI: `afmshell sweep` under mpirun (docs/sweeps.md) and its test (test_sweep_mpi_slow)
+      openmpi-bin libopenmpi-dev
       # clang and its compiler-rt (only recommended by clang, so named): the sanitizer
       # suite and the libFuzzer targets (scripts/run-sanitizers.sh, scripts/fuzz.sh)
       clang libclang-rt-14-dev)

@@ -2,6 +2,7 @@
 // pool of threads; DIR/sweep.csv, DIR/sweep.json, DIR/points/NNNN/ (docs/sweeps.md).
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "app/commands.hpp"
 #include "app/run_overrides.hpp"
+#include "app/sweep_mpi.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
 #include "io/units.hpp"
@@ -94,7 +96,10 @@ void draw_progress(const sim::SweepProgress& p) {
                p.elapsed_s, left);
 }
 
-int run_sweep_command(const SweepOptions& o) {
+/// The base case and the grid, every point's case checked, the options; the shard of this
+/// process: --shard i/n (1 of 1 by default), split again over the N MPI ranks: rank r computes
+/// slice i + n r of n N, the points of slice i whose index % (n N) == i + n r.
+sim::SweepSpec make_spec(const SweepOptions& o, const SweepRanks& ranks) {
   if (o.resume && o.fresh) throw std::invalid_argument("--resume and --fresh exclude each other");
   sim::SweepSpec s;
   s.base = io::read_case(o.case_path);
@@ -115,50 +120,122 @@ int run_sweep_command(const SweepOptions& o) {
   s.case_identity = case_identity(o);
   s.dir = o.out_dir.empty() ? "out/" + s.base.name + "-sweep" : o.out_dir;
   std::tie(s.shard, s.shards) = parse_shard(o.shard);
+  const auto rank = static_cast<std::size_t>(ranks.rank()), size = static_cast<std::size_t>(ranks.size());
+  s.shard += s.shards * rank;
+  s.shards *= size;
+  return s;
+}
 
-  if (!o.quiet) {
-    std::printf("afmshell sweep: %s, %zu points (%s, grid order: first axis slowest), max_deformation %.4g nm, "
-                "%d points per curve, %s integrator\n",
-                s.base.name.c_str(), s.grid.size(), axis_summary(s.grid).c_str(), s.base.run.max_deformation * 1e9,
-                s.base.run.points, s.base.run.integrator.c_str());
-    for (const auto& a : s.grid.axes)
-      if (a.group) std::printf("  %s\n", sim::group_statement(s.base, a.key).c_str());
-    if (s.shards > 1) std::printf("  shard %zu of %zu: the points with index %% %zu == %zu\n", s.shard, s.shards, s.shards, s.shard);
-  }
-  sim::prepare_sweep_dir(s, o.resume, o.fresh);
-  const bool tty = !o.quiet && isatty(STDERR_FILENO);
-  bool drawn = false;
-  const sim::SweepResult result = sim::run_sweep(s, [&](const sim::SweepProgress& p, const sim::PointRecord& r) {
-    if (o.verbose && !r.resumed) {
-      if (drawn) std::fprintf(stderr, "\n");
-      std::fprintf(stderr, "  point %zu: %s%s%s (%.1f s)\n", r.index, r.status.c_str(), r.reason.empty() ? "" : ": ",
-                   io::finite_text(r.reason).c_str(), r.seconds);
-    }
-    if (tty) draw_progress(p), drawn = true;
-  });
-  if (drawn) std::fprintf(stderr, "\n");
+void print_header(const sim::SweepSpec& s, const SweepRanks& ranks) {
+  std::printf("afmshell sweep: %s, %zu points (%s, grid order: first axis slowest), max_deformation %.4g nm, "
+              "%d points per curve, %s integrator\n",
+              s.base.name.c_str(), s.grid.size(), axis_summary(s.grid).c_str(), s.base.run.max_deformation * 1e9,
+              s.base.run.points, s.base.run.integrator.c_str());
+  for (const auto& a : s.grid.axes)
+    if (a.group) std::printf("  %s\n", sim::group_statement(s.base, a.key).c_str());
+  const std::size_t size = static_cast<std::size_t>(ranks.size()), slices = s.shards / size;
+  if (slices > 1)
+    std::printf("  shard %zu of %zu: the points with index %% %zu == %zu\n", s.shard % slices, slices, slices,
+                s.shard % slices);
+  if (ranks.parallel() && slices == 1)
+    std::printf("  %zu MPI ranks: rank r computes the points with index %% %zu == r; rank 0 writes the table\n", size,
+                size);
+  else if (ranks.parallel())
+    std::printf("  %zu MPI ranks: rank r computes the points with index %% %zu == %zu + %zu r\n", size, s.shards,
+                s.shard % slices, slices);
+}
+
+/// Rank 0 (or the one process) once every rank's points are recorded: the table, the summary.
+int report(const SweepOptions& o, const sim::SweepSpec& s, const sim::SweepResult& result, const SweepRanks& ranks,
+           std::size_t unreadable) {
+  if (unreadable > 0)
+    throw std::invalid_argument("--out " + s.dir + ": rank 0 cannot read " + std::to_string(unreadable) +
+                                " point records the other ranks wrote; DIR must be on a file system every rank "
+                                "shares (its points stay there: run the same command on one machine to finish)");
   std::size_t complete = 0, stopped = 0, failed = 0, missing = 0;
   for (const auto& r : result.points)
     (r.status.empty() ? missing : r.status == "complete" ? complete : r.status == "stopped" ? stopped : failed)++;
   if (!result.all_recorded) {
+    const std::size_t slices = s.shards / static_cast<std::size_t>(ranks.size());
     if (!o.quiet)
       std::printf("  shard %zu/%zu done: %zu complete, %zu stopped early, %zu failed, %zu points of other shards not "
                   "recorded yet; the shard that finishes last writes %s/sweep.csv (or run the command again without "
                   "--shard)\n",
-                  s.shard, s.shards, complete, stopped, failed, missing, s.dir.c_str());
+                  s.shard % slices, slices, complete, stopped, failed, missing, s.dir.c_str());
     return stopped + failed == 0 ? 0 : 3;
   }
   sim::write_sweep(s, result);
 
   if (!o.quiet) {
     const std::size_t computed = result.points.size() - result.resumed;
-    std::printf("  %zu complete, %zu stopped early, %zu failed; %zu computed in %.1f s on %d thread%s (%.2f points/s), "
+    const std::string where = ranks.parallel() ? std::to_string(ranks.size()) + " MPI ranks, " +
+                                                     std::to_string(result.threads) + " threads in all"
+                                               : std::to_string(result.threads) +
+                                                     (result.threads == 1 ? " thread" : " threads");
+    std::printf("  %zu complete, %zu stopped early, %zu failed; %zu computed in %.1f s on %s (%.2f points/s), "
                 "%zu resumed\n",
-                complete, stopped, failed, computed, result.seconds, result.threads, result.threads == 1 ? "" : "s",
+                complete, stopped, failed, computed, result.seconds, where.c_str(),
                 result.seconds > 0 ? computed / result.seconds : 0.0, result.resumed);
     std::printf("  wrote %s/sweep.csv, sweep.json, points/\n", s.dir.c_str());
   }
   return complete == result.points.size() ? 0 : 3;
+}
+
+/// fn()'s exit code; an exception's message on stderr (with the rank under MPI) and 2, as main()
+/// does for one process. With `error`, the message goes there instead.
+template <class F>
+int guarded(const SweepRanks& ranks, F&& fn, std::string* error = nullptr) {
+  try {
+    return fn();
+  } catch (const std::exception& e) {
+    const std::string message = "afmshell: error: " + rank_prefix(ranks) + e.what() + "\n";
+    if (error) *error = message;
+    else std::fputs(message.c_str(), stderr);
+    return 2;
+  }
+}
+
+/// Every rank goes through the same agree() calls, whatever threw where (sweep_mpi.hpp).
+int run_sweep_command(const SweepOptions& o) {
+  const SweepRanks ranks;
+  const bool lead = ranks.rank() == 0;
+  if (!ranks.refused().empty()) {
+    if (lead) std::fprintf(stderr, "afmshell: error: %s\n", ranks.refused().c_str());
+    return 2;
+  }
+  const bool quiet = o.quiet || !lead;
+  // bad input is the same on every rank: said once, by rank 0, unless it is another rank's own
+  sim::SweepSpec s;
+  std::string error;
+  const int read = guarded(ranks, [&] { return s = make_spec(o, ranks), 0; }, &error);
+  const int lead_read = ranks.from_lead(read);
+  if (!error.empty() && (lead || lead_read == 0)) std::fputs(error.c_str(), stderr);
+  if (const int rc = ranks.agree(read)) return rc;
+  if (!quiet) print_header(s, ranks);
+  if (const int rc = ranks.agree(lead ? guarded(ranks, [&] { return sim::prepare_sweep_dir(s, o.resume, o.fresh), 0; })
+                                      : 0))
+    return rc;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  bool drawn = false;
+  const auto on_point = [&](const sim::SweepProgress& p, const sim::PointRecord& r) {
+    if (o.verbose && !quiet && !r.resumed) {
+      if (drawn) std::fprintf(stderr, "\n");
+      std::fprintf(stderr, "  point %zu: %s%s%s (%.1f s)\n", r.index, r.status.c_str(), r.reason.empty() ? "" : ": ",
+                   io::finite_text(r.reason).c_str(), r.seconds);
+    }
+    if (tty) draw_progress(p), drawn = true;
+  };
+  sim::SweepResult result;
+  const int ran = guarded(ranks, [&] { return result = sim::run_sweep(s, on_point), 0; });
+  if (drawn) std::fprintf(stderr, "\n");
+  if (const int rc = ranks.agree(ran)) return rc;
+  const std::size_t unreadable = ranks.gather(s, result);
+  if (ranks.parallel())
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const sim::SweepSpec& spec = s;
+  return ranks.agree(lead ? guarded(ranks, [&] { return report(o, spec, result, ranks, unreadable); }) : 0);
 }
 
 void add_sweep_command(CLI::App& app) {
