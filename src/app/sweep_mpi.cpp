@@ -33,8 +33,6 @@ bool launched_by_mpi() {
   return env_int({"SLURM_STEP_NUM_TASKS"}) > 1;
 }
 
-int severity(int rc) { return rc == 0 ? 0 : rc == 3 ? 1 : 2; }
-
 } // namespace
 
 std::string rank_prefix(const SweepRanks& ranks) {
@@ -42,6 +40,10 @@ std::string rank_prefix(const SweepRanks& ranks) {
 }
 
 #ifdef AFM_HAVE_MPI
+
+namespace {
+int severity(int rc) { return rc == 0 ? 0 : rc == 3 ? 1 : 2; }
+} // namespace
 
 SweepRanks::SweepRanks() {
   if (!launched_by_mpi()) return;
