@@ -33,5 +33,6 @@ std::string option_text(const py::handle& value);
 
 void bind_case(py::module_& m);
 void bind_runs(py::module_& m);
+void bind_sweep(py::module_& m);
 
 } // namespace afm::python

@@ -90,4 +90,5 @@ PYBIND11_MODULE(_afmshell, m) {
 
   bind_case(m);
   bind_runs(m);
+  bind_sweep(m);
 }

@@ -11,9 +11,11 @@
 #include "analysis/diagnose.hpp"
 #include "analysis/estimate.hpp"
 #include "analysis/fit.hpp"
+#include "app/data_options.hpp"
 #include "app/run_overrides.hpp"
 #include "bindings.hpp"
 #include "io/force_curve.hpp"
+#include "io/import_writer.hpp"
 #include "io/results_writer.hpp"
 #include "sim/case_keys.hpp"
 #include "sim/simulate.hpp"
@@ -118,12 +120,21 @@ py::dict curve(const model::Case& c0, const py::object& points, const py::object
   return out;
 }
 
+/// The command line's DATA options (app/data_options.hpp) from keywords: None is the option left
+/// out; a number is SI, a string is read as the command line reads it ("50 nm/V").
+app::DataCli data_cli(const py::object& spring_constant, const py::object& sensitivity, const py::object& format,
+                      const py::object& contact_point, const py::object& contact_method) {
+  app::DataCli d;
+  d.spring_constant = option_text(spring_constant);
+  d.sensitivity = option_text(sensitivity);
+  d.format = option_text(format);
+  d.contact_point = option_text(contact_point);
+  if (!contact_method.is_none()) d.contact_method = option_text(contact_method);
+  return d;
+}
+
 io::ImportOptions import_options(const py::object& spring_constant, const py::object& sensitivity, const py::object& format) {
-  io::ImportOptions o;
-  o.spring_constant = quantity(spring_constant, io::Dimension::Tension, "--spring-constant");
-  if (!sensitivity.is_none()) o.sensitivity = sensitivity.cast<double>();
-  o.format = option_text(format);
-  return o;
+  return app::deformation_options(data_cli(spring_constant, sensitivity, format, py::none(), py::none())).import;
 }
 
 py::dict import_file(const std::string& path, const py::object& spring_constant, const py::object& sensitivity,
@@ -141,15 +152,10 @@ py::dict import_file(const std::string& path, const py::object& spring_constant,
       {"deflection_m", &f.deflection}, {"force_N", &f.force}, {"tip_position_m", &f.tip_position}};
   for (const auto& [name, v] : cols)
     if (!v->empty()) out[name] = to_array(*v);
-  nlohmann::json segs = nlohmann::json::array();
-  for (const auto& s : f.segments) segs.push_back({{"index", s.index}, {"name", s.name}, {"points", s.points}});
-  out["metadata"] = to_python({{"format", f.format},
-                               {"source", f.source},
-                               {"spring_constant_N_per_m", f.spring_constant ? nlohmann::json(*f.spring_constant) : nlohmann::json(nullptr)},
-                               {"sensitivity_m_per_V", f.sensitivity ? nlohmann::json(*f.sensitivity) : nlohmann::json(nullptr)},
-                               {"points", f.points()},
-                               {"segments", segs},
-                               {"header", f.header}});
+  // import.json's record; header values are the file's bytes (JPK's are Latin-1): invalid UTF-8
+  // replaced as import.json replaces it
+  const std::string text = io::import_json(f).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  out["metadata"] = to_python(nlohmann::json::parse(text));
   return out;
 }
 
@@ -158,15 +164,15 @@ py::dict import_file(const std::string& path, const py::object& spring_constant,
 analysis::DeformationData deformation_data(const py::object& data, const model::Case& c, const py::dict& kw) {
   for (const auto& [k, v] : kw) {
     const std::string key = py::str(k).cast<std::string>();
-    if (key != "spring_constant" && key != "sensitivity" && key != "format" && key != "contact_method")
+    if (key != "spring_constant" && key != "sensitivity" && key != "format" && key != "contact_point" &&
+        key != "contact_method")
       throw py::type_error("unexpected keyword argument '" + key +
-                           "'; DATA takes spring_constant, sensitivity, format, contact_method");
+                           "'; DATA takes spring_constant, sensitivity, format, contact_point, contact_method");
   }
   if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__")) {
-    analysis::DeformationOptions o;
-    o.import = import_options(kw.attr("get")("spring_constant"), kw.attr("get")("sensitivity"), kw.attr("get")("format"));
-    const std::string method = option_text(kw.attr("get")("contact_method"));
-    if (!method.empty()) o.contact_method = method;
+    const auto get = [&](const char* key) { return kw.contains(key) ? py::object(kw[key]) : py::object(py::none()); };
+    const analysis::DeformationOptions o = app::deformation_options(
+        data_cli(get("spring_constant"), get("sensitivity"), get("format"), get("contact_point"), get("contact_method")));
     const std::string path = py::str(py::module_::import("os").attr("fspath")(data)).cast<std::string>();
     py::gil_scoped_release unlocked;
     return analysis::read_deformation_data(path, c, o);
@@ -204,8 +210,14 @@ py::dict estimate(const py::object& data, const model::Case& c, const std::strin
     py::gil_scoped_release unlocked;
     r = analysis::estimate(d, c, route);
   }
+  // estimate.json's record (app/estimate_command.cpp's estimate_record)
   nlohmann::json j = analysis::estimate_json(r);
-  j["data"] = {{"source", d.source}, {"kind", d.kind}, {"rows", d.delta_c.size()}, {"notes", d.notes}};
+  j["route_requested"] = route;
+  j["data"] = {{"source", d.source}, {"kind", d.kind}, {"rows", d.delta_c.size()}, {"notes", d.notes},
+               {"quantity", "Delta_C: cantilever travel from the contact point, both poles; Delta = Delta_C / 2 per pole"}};
+  if (d.spring_constant) j["data"]["spring_constant_N_per_m"] = *d.spring_constant;
+  if (!d.contact.is_null()) j["data"]["contact"] = d.contact;
+  j["case"] = c.source;
   py::dict out = to_python(j).cast<py::dict>();
   if (r.ok()) out["case"] = py::cast(analysis::apply_estimate(c, r));
   return out;
@@ -248,8 +260,12 @@ py::dict fit(const py::object& data, const model::Case& c0, const py::object& fr
   }
   nlohmann::json j = analysis::fit_json(r);
   j["case"] = c.source;
-  j["data"] = {{"source", d.source}, {"kind", d.kind}, {"rows", d.delta_c.size()}, {"notes", d.notes}};
+  // fit.json's record without seconds (app/fit_command.cpp's describe_run)
+  j["data"] = {{"source", d.source}, {"kind", d.kind}, {"rows", d.delta_c.size()}, {"notes", d.notes},
+               {"quantity", "Delta_C: cantilever travel from the contact point, both poles (as curve.csv's delta_c_m)"}};
   if (!d.contact.is_null()) j["data"]["contact"] = d.contact;
+  j["jacobian"] = jacobian == "ift" ? "implicit-function theorem along the curve (sim::curve_derivatives)"
+                                    : "forward differences of whole curves, step 1e-4 in ln|p|";
   j["solver"] = {{"solver", c.run.solver == model::SolverKind::Fem ? "fem" : "shooting"},
                  {"integrator", c.run.integrator}, {"points", fo.curve_points}};
   py::dict out = to_python(j).cast<py::dict>();
@@ -299,8 +315,12 @@ py::dict diagnose(const py::object& data, const model::Case& c0, const py::objec
     py::gil_scoped_release unlocked;
     r = analysis::diagnose(d, c, o);
   }
+  // diagnosis.json's record (app/diagnose_command.cpp)
   nlohmann::json j = analysis::diagnosis_json(r);
   j["case"] = c.source;
+  j["data"] = {{"source", d.source}, {"kind", d.kind}, {"rows", d.delta_c.size()}, {"notes", d.notes}};
+  j["solver"] = {{"solver", c.run.solver == model::SolverKind::Fem ? "fem" : "shooting"},
+                 {"integrator", c.run.integrator}, {"points", points}};
   return to_python(j).cast<py::dict>();
 }
 

@@ -1,4 +1,4 @@
-"""afmshell from Python: cases, curves, imports, estimates and fits (docs/python.md).
+"""afmshell from Python: cases, curves, imports, estimates, fits, diagnoses and sweeps (docs/python.md).
 
     import afmshell
     case = afmshell.Case.from_file("cases/definity_fig7.toml")
@@ -13,10 +13,10 @@ import math as _math
 import numbers as _numbers
 
 from ._afmshell import (Case, CaseError, DataError, SolverError, case_keys, curve, diagnose, estimate,
-                        fit, import_file)
+                        fit, import_file, sweep)
 
 __all__ = ["Case", "CaseError", "DataError", "SolverError", "case_keys", "curve", "diagnose", "estimate", "fit",
-           "import_file", "to_toml", "to_pandas"]
+           "import_file", "sweep", "to_toml", "to_pandas"]
 
 
 def _toml_value(value, where):

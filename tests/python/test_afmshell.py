@@ -1,6 +1,8 @@
 """The Python module against the command line (issue 16). Run by CTest (python_module, label
 slow) with PYTHONPATH at build-dir/python, AFMSHELL_BIN and AFM_SOURCE_DIR set."""
 import csv
+import json
+import math
 import os
 import pathlib
 import subprocess
@@ -15,6 +17,7 @@ import afmshell
 SOURCE = pathlib.Path(os.environ.get("AFM_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 AFMSHELL = os.environ.get("AFMSHELL_BIN", str(SOURCE / "build" / "afmshell"))
 DEFINITY = SOURCE / "cases" / "definity_fig7.toml"
+IMPORT_DATA = SOURCE / "tests" / "data" / "import"
 # Short curves with the faster integrator keep the suite within seconds; the comparisons are
 # between two runs of the same computation, so the physics does not need the full curve.
 FAST = dict(points=12, integrator="odeint")
@@ -34,9 +37,41 @@ def g10(x):
     return "%.10g" % x
 
 
+def without(record, *keys):
+    """`record` without `keys` at any depth (timings differ between two runs of one computation)."""
+    if isinstance(record, dict):
+        return {k: without(v, *keys) for k, v in record.items() if k not in keys}
+    if isinstance(record, list):
+        return [without(v, *keys) for v in record]
+    return record
+
+
+def but(record, *keys):
+    """`record` without its top-level `keys`."""
+    return {k: v for k, v in record.items() if k not in keys}
+
+
 @pytest.fixture(scope="module")
 def definity():
     return afmshell.Case.from_file(str(DEFINITY))
+
+
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory):
+    """"Measured" Definity curves to 150 nm as two-column CSVs (the CLI and the module read the
+    same files), 31 rows: noisy.csv with 1% noise of F_max, offset.csv with a force offset of 8%
+    of F_max as well."""
+    case = afmshell.Case.from_file(str(DEFINITY))
+    c = afmshell.curve(case, points=30, integrator="odeint", max_deformation="150 nm")
+    fmax = c["force_N"].max()
+    noisy = c["force_N"] + np.random.default_rng(3).normal(0, 0.01 * fmax, c["force_N"].size)
+    folder = tmp_path_factory.mktemp("measured")
+    for name, force in (("noisy.csv", noisy), ("offset.csv", noisy + 0.08 * fmax)):
+        with open(folder / name, "w") as f:
+            f.write("delta_c_m,force_N\n")
+            for d, F in zip(c["delta_c_m"], force):
+                f.write(f"{d:.10g},{F:.10g}\n")
+    return folder
 
 
 def test_curve_is_the_cli_curve_csv(definity, tmp_path):
@@ -160,11 +195,9 @@ def test_fit_recovers_the_bending_modulus_and_matches_the_cli(definity, tmp_path
     r = cli("fit", data, "--case", start_file, "--free", "bending_modulus", "--fix-contact", "--start", "case",
             "--points", 20, "--integrator", "odeint", "--no-plot", "-q", "--out", tmp_path / "fit", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    import json
     j = json.loads((tmp_path / "fit" / "fit.json").read_text())
     assert py["bending_modulus"] == j["bending_modulus"]
-    for k in ("r2", "rms_N", "aic", "bic", "iterations", "curves", "range_m"):
-        assert py[k] == j[k], k
+    assert but(py, "case", "rows") == without(but(j, "case"), "seconds")  # fit.json's record, number for number
 
     # the same data as arrays: the estimators see what they read from the file (to its 10 digits)
     from_file, from_arrays = afmshell.estimate(str(data), definity), afmshell.estimate(truth, definity)
@@ -202,3 +235,89 @@ def test_curve_stops_on_keyboard_interrupt(definity):
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
     assert time.monotonic() - t0 < 10  # 5000 points would take minutes
+
+
+@pytest.mark.parametrize("name, options", [
+    ("curve.jpk-force", {}),
+    ("workshop_volts.csv", {"spring_constant": 0.05, "sensitivity": "40 nm/V"}),
+])
+def test_import_file_is_the_cli_import(name, options, tmp_path):
+    """force_distance.csv's lines and import.json's record, from the same file and calibration."""
+    path = str(IMPORT_DATA / name)
+    args = [a for k, v in options.items() for a in ("--" + k.replace("_", "-"), v)]
+    r = cli("import", path, *args, "-q", "--out", tmp_path / "out", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    header, rows = read_csv(tmp_path / "out" / "force_distance.csv")
+    py = afmshell.import_file(path, **options)
+    assert len(py["segment"]) == len(rows) > 100
+    for i, row in enumerate(rows):
+        assert [str(py["segment"][i])] + [g10(py[k][i]) if k in py else "" for k in header[1:]] == row, f"row {i}"
+    assert py["metadata"] == json.loads((tmp_path / "out" / "import.json").read_text())
+
+
+def test_estimate_is_the_cli_estimate(definity, measured, tmp_path):
+    r = cli("estimate", measured / "noisy.csv", "--case", DEFINITY, "-q", "--out", tmp_path / "est", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    j = json.loads((tmp_path / "est" / "estimate.json").read_text())
+    py = afmshell.estimate(str(measured / "noisy.csv"), definity)
+    assert py["status"] == "ok", py["reason"]
+    assert py["case"].get("bending_modulus") == py["bending_modulus"]["value"]
+    assert but(py, "case") == but(j, "case")
+
+
+def test_diagnose_is_the_cli_diagnosis(definity, measured, tmp_path):
+    """diagnosis.json's record, number for number: the offset of the data is found as a
+    contact offset, with the force baseline second. Cheap settings: the measurement effects only,
+    two of them, kb the one base key, 8-point model curves."""
+    options = dict(free=["bending_modulus"], measurement_only=True, exclude=["cantilever_compliance", "sensitivity_scale"],
+                   points=8, max_iterations=10, integrator="odeint")
+    r = cli("diagnose", measured / "offset.csv", "--case", DEFINITY, "--free", "bending_modulus", "--measurement-only", "--exclude",
+            "cantilever_compliance,sensitivity_scale", "--points", 8, "--max-iterations", 10, "--integrator", "odeint",
+            "--no-plot", "-q", "--out", tmp_path / "diag", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    j = json.loads((tmp_path / "diag" / "diagnosis.json").read_text())
+    py = afmshell.diagnose(str(measured / "offset.csv"), definity, **options)
+    assert py["verdict"] == "contact_offset", py["verdict_reason"]
+    assert [c["effect"] for c in py["ranking"][:2]] == ["contact_offset", "force_baseline"]
+    assert py["ranking"][1]["status"] == "converged"
+    assert without(py, "seconds") == without(j, "seconds")
+
+
+def sweep_cells(table, name, i):
+    v = table[name][i]
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (int, np.integer)):
+        return str(v)
+    return "" if math.isnan(v) else g10(v)
+
+
+def test_sweep_is_the_cli_sweep_csv(definity, tmp_path):
+    """Two points over kb (one axis given as a list of one value): the module's table is
+    sweep.csv's, its sweep.csv the CLI's byte for byte, its curves the points' records."""
+    vary = ["bending_modulus=2.9e-16,1.16e-15", "radius=2.1um"]
+    run = ["--at", "50nm,100nm", "--points", 8, "--integrator", "odeint", "--max-deformation", "120nm", "-j", 2]
+    r = cli("sweep", DEFINITY, "--vary", vary[0], "--vary", vary[1], *run, "-q", "--out", tmp_path / "cli",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    text = (tmp_path / "cli" / "sweep.csv").read_text()
+    header, rows = read_csv(tmp_path / "cli" / "sweep.csv")
+
+    py = afmshell.sweep(definity, vary=vary, at="50nm,100nm", threads=2, points=8, integrator="odeint",
+                        max_deformation="120 nm", out=tmp_path / "py")
+    assert (tmp_path / "py" / "sweep.csv").read_text() == text
+    assert [k for k in py if k not in ("curves", "metadata")] == header
+    assert py["status"] == ["complete", "complete"]
+    assert py["F_at_100nm_N"][1] > py["F_at_100nm_N"][0] > 0  # stiffer with kb
+    for i, row in enumerate(rows):
+        assert [sweep_cells(py, k, i) for k in header] == row, f"point {i}"
+        record = json.loads((tmp_path / "cli" / "points" / f"{i:04d}" / "metadata.json").read_text())["sweep_point"]
+        assert py["curves"][i]["delta_c_m"].tolist() == record["delta_c_m"]
+        assert py["curves"][i]["force_N"].tolist() == record["force_N"]
+    assert py["metadata"]["grid"]["points"] == 2 and py["metadata"]["counts"]["status"] == {"complete": 2}
+
+    r = cli("sweep", DEFINITY, "--vary", "radius=", "-q", "--out", tmp_path / "bad", cwd=tmp_path)
+    assert r.returncode == 2
+    with pytest.raises(afmshell.CaseError) as e:
+        afmshell.sweep(definity, vary="radius=")
+    assert str(e.value) in r.stderr
