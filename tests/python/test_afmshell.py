@@ -212,9 +212,10 @@ def test_example_script_writes_its_figures(tmp_path):
                         "--quick"], capture_output=True, text=True, cwd=tmp_path,
                        env={**os.environ, "MPLBACKEND": "Agg"})
     assert r.returncode == 0, r.stdout + r.stderr
-    for name in ("curve.png", "fit.png"):
+    for name in ("curve.png", "fit.png", "sweep.png"):
         assert (out / name).stat().st_size > 10000, name
     assert (out / "measured.csv").read_text().startswith("delta_c_nm,force_nN\n")
+    assert "diagnosis: " in r.stdout and "sweep: kb = " in r.stdout
 
 
 def test_curve_stops_on_keyboard_interrupt(definity):
@@ -321,3 +322,23 @@ def test_sweep_is_the_cli_sweep_csv(definity, tmp_path):
     with pytest.raises(afmshell.CaseError) as e:
         afmshell.sweep(definity, vary="radius=")
     assert str(e.value) in r.stderr
+
+
+def test_sweep_stops_on_keyboard_interrupt(definity):
+    """A signal handler that raises during afmshell.sweep stops it after the point being solved."""
+    import signal
+    import time
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, 0.2)
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            afmshell.sweep(definity, vary="bending_modulus=1e-16:1e-15:40", threads=1, points=60, integrator="odeint")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    assert time.monotonic() - t0 < 10  # 40 curves would take half a minute
