@@ -9,6 +9,9 @@
 // Also: `afmshell fit` end to end (the estimators' start, fit.json's contract, fit.csv, fit.png).
 // Takes 37 s CPU on the 2-core machine, 50-75 s wall (lipid 19 s, polymer 22 s, derivatives 9 s,
 // command 26 s wall with another job running).
+// The other parameter sets of the issue (Abou-Saleh, biSphere, PAH/PSS E and h through
+// buckling) on cheaper settings: 200 elements, 40-point FEM curves, 20-point shooting curves,
+// starts 20-35 % off; ~23 s CPU together (docs/fitting.md, "Round trips").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -28,15 +32,17 @@
 namespace afm {
 namespace {
 
-/// `truth`'s curve from the FEM solver (600 elements, 60 points) at `rows` rows up to `top`,
-/// with Gaussian noise of `noise` x F_max.
-analysis::DeformationData fem_data(model::Case truth, double top, int rows, double noise, unsigned seed) {
+/// `truth`'s curve from the FEM solver (`elements`, `points`) at `rows` rows up to `top`, with
+/// Gaussian noise of `noise` x F_max.
+analysis::DeformationData fem_data(model::Case truth, double top, int rows, double noise, unsigned seed,
+                                   int elements = 600, int points = 60, std::optional<double>* buckling = nullptr) {
   truth.run.solver = model::SolverKind::Fem;
-  truth.run.segments = 600;
-  truth.run.points = 60;
+  truth.run.segments = elements;
+  truth.run.points = points;
   truth.run.max_deformation = top * 1.02;
   const sim::SimulatedCurve s = sim::simulate(truth);
   EXPECT_TRUE(s.complete) << s.reason;
+  if (buckling) *buckling = s.buckling_delta_c_m;
   analysis::DeformationData d;
   d.source = "fem";
   d.kind = "deformation-csv";
@@ -95,6 +101,81 @@ TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
   ASSERT_TRUE(r.converged()) << r.reason;
   std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
   expect_recovered(r.values[0], 252e6);
+}
+
+// The cheaper settings of the three tests below. The mesh: 200 elements agree with 800 to
+// 1e-6 of F (PAH/PSS, biSphere) and 1e-8 (Abou-Saleh); noise-free data come back to 1e-4 in
+// every parameter. 20 curve points: the same noise-free fits are no further off.
+constexpr int cheap_elements = 200, cheap_fem_points = 40, cheap_curve_points = 20;
+
+TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
+  // chi and kb separate only far into the curve: over Delta_C <= 1 um (40 rows) the fit gives
+  // chi +- 50 % with correlation -0.998 (PA^ = 23: the gas, not chi, carries the force beyond
+  // Reissner's line); the case's whole range, 1.7 um, gives chi +- 1.5 %, kb +- 0.7 % at 1 %
+  // noise and 1000 rows (docs/fitting.md).
+  model::Case truth = testcases::repo_case("lipid_abousaleh_fig9"); // chi = 7.7e-3 N/m, kb = 1.76e-15 N m
+  truth.run.integrator = "odeint";
+  const auto data = fem_data(truth, 1.7e-6, 1000, 0.01, 4, cheap_elements, cheap_fem_points);
+  model::Case start = truth;
+  sim::set_key(start, "area_dilatation_modulus", 7.7e-3 * 1.3);
+  sim::set_key(start, "bending_modulus", 1.76e-15 * 0.7);
+  auto o = fit_options({"area_dilatation_modulus", "bending_modulus"});
+  o.curve_points = cheap_curve_points;
+  const auto r = analysis::fit(data, start, o);
+  ASSERT_TRUE(r.converged()) << r.reason;
+  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
+  expect_recovered(r.values[0], 7.7e-3);
+  expect_recovered(r.values[1], 1.76e-15);
+  EXPECT_LT(std::abs(r.values[2].value), 4 * *r.values[2].stderr_);
+  EXPECT_NEAR(r.noise_N / (0.01 * data.force.back()), 1.0, 0.1);
+}
+
+TEST(FitRoundTrip, BiSphereYoungsModulusBelowBuckling) {
+  model::Case truth = testcases::repo_case("bisphere_table1a"); // E = 6 GPa, h = 36 nm; buckling at Delta_C ~ 177 nm
+  truth.run.integrator = "odeint";
+  const auto data = fem_data(truth, 150e-9, 1000, 0.02, 5, cheap_elements, cheap_fem_points);
+  model::Case start = truth;
+  sim::set_key(start, "youngs_modulus", 6e9 * 0.65);
+  auto o = fit_options({"youngs_modulus"});
+  o.curve_points = cheap_curve_points;
+  const auto r = analysis::fit(data, start, o);
+  ASSERT_TRUE(r.converged()) << r.reason;
+  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
+  expect_recovered(r.values[0], 6e9);
+}
+
+TEST(FitRoundTrip, PahPssYoungsModulusAndThicknessThroughBuckling) {
+  // To 125 nm, 25 nm past buckling: E +- 1.0 %, h +- 0.36 % at 2 % noise, 1000 rows. Below
+  // buckling (to 95 nm) the same fit gives E +- 3.9 %, h +- 2.3 %, correlation -0.996: the
+  // Reissner slope pins E h^2, only the gas and the curve's nonlinearity part them; the
+  // buckling point (Delta/h at the snap, eqn 15) pins h. E and h stay correlated (-0.98) but
+  // each is determined; the weak direction stays near E h^2 = const.
+  model::Case truth = testcases::repo_case("pahpss_fig4"); // E = 252 MPa, h = 25 nm
+  truth.run.integrator = "odeint";
+  std::optional<double> buckling;
+  const auto data = fem_data(truth, 125e-9, 1000, 0.02, 6, cheap_elements, cheap_fem_points, &buckling);
+  ASSERT_TRUE(buckling);
+  EXPECT_LT(*buckling, 0.85 * 125e-9); // a fifth of the rows past the snap
+  model::Case start = truth;
+  sim::set_key(start, "youngs_modulus", 252e6 * 1.2);
+  sim::set_key(start, "thickness", 25e-9 * 0.9);
+  auto o = fit_options({"youngs_modulus", "thickness"});
+  o.curve_points = cheap_curve_points;
+  const auto r = analysis::fit(data, start, o);
+  ASSERT_TRUE(r.converged()) << r.reason;
+  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
+  expect_recovered(r.values[0], 252e6);
+  expect_recovered(r.values[1], 25e-9);
+  ASSERT_EQ(r.correlation.size(), 3u);
+  // The weak direction of the (ln E, ln h) block of the covariance, against E h^2 = const.
+  const double sE = *r.values[0].stderr_ / r.values[0].value, sh = *r.values[1].stderr_ / r.values[1].value;
+  const double a = sE * sE, b = r.correlation[0][1] * sE * sh, d = sh * sh;
+  const double lambda = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  const double vE = b, vh = lambda - a; // (C - lambda) v = 0
+  const double angle = std::acos(std::abs(2 * vE - vh) / std::sqrt(5 * (vE * vE + vh * vh))) * 180 / M_PI;
+  std::printf("  correlation E-h %.3f, weak direction %.1f deg from E h^2 = const\n", r.correlation[0][1], angle);
+  EXPECT_LT(r.correlation[0][1], -0.9);
+  EXPECT_LT(angle, 15);
 }
 
 TEST(FitRoundTrip, ForwardDifferencesAgreeWithCentralAndImplicitDerivatives) {
