@@ -24,8 +24,11 @@ TEST(DiagnoseNoise, FirstDifferencesRecoverWhiteNoiseOnASmoothSignal) {
   std::normal_distribution<double> g(0.0, 0.1);
   std::vector<double> v;
   for (int i = 0; i < 400; ++i) v.push_back(5 * std::sin(i * 0.01) + 3e-3 * i * i / 400 + g(rng));
-  EXPECT_NEAR(*analysis::difference_noise(v), 0.1, 0.01);
-  EXPECT_FALSE(analysis::difference_noise({1.0, 2.0}));
+  const analysis::NoiseEstimate e = analysis::pooled_noise(v, {}, {}); // the baseline's terms alone
+  ASSERT_TRUE(e.sigma);
+  EXPECT_NEAR(*e.sigma, 0.1, 0.01);
+  EXPECT_EQ(e.baseline_terms + e.clipped, 399);
+  EXPECT_FALSE(analysis::pooled_noise({1.0, 2.0}, {}, {}).sigma);
 }
 
 TEST(DiagnoseChangePoint, HingeOnsetFoundWithinItsInterval) {

@@ -235,12 +235,15 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     d.reason = "the base fit over the whole curve failed: " + d.base.reason;
     return d;
   }
-  std::vector<double> base_res(data.delta_c.size(), 0.0);
+  // (Delta_C, residual) of a fit's rows, those in contact alone or all it fitted
+  auto residuals_of = [&](const FitResult& f, bool contact_only, std::vector<double>& x, std::vector<double>& r) {
+    for (std::size_t i = 0; i < data.delta_c.size(); ++i)
+      if ((!contact_only || data.delta_c[i] >= 0) && f.fitted_row[i] && f.model[i])
+        x.push_back(data.delta_c[i]), r.push_back(data.force[i] - *f.model[i]);
+  };
   if (d.noise_source.empty()) {
     std::vector<double> xr, rr;
-    for (std::size_t i = 0; i < data.delta_c.size(); ++i)
-      if (data.delta_c[i] >= 0 && d.base.fitted_row[i] && d.base.model[i])
-        xr.push_back(data.delta_c[i]), rr.push_back(data.force[i] - *d.base.model[i]);
+    residuals_of(d.base, true, xr, rr);
     const NoiseEstimate ne = pooled_noise(baseline, xr, rr);
     if (ne.sigma) {
       d.noise_N = *ne.sigma;
@@ -255,8 +258,7 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
   const double s2 = d.noise_N * d.noise_N;
   auto structure_left = [&](const FitResult& f) {
     std::vector<double> x, r;
-    for (std::size_t i = 0; i < data.delta_c.size(); ++i)
-      if (f.fitted_row[i] && f.model[i]) x.push_back(data.delta_c[i]), r.push_back(data.force[i] - *f.model[i]);
+    residuals_of(f, false, x, r);
     return lack_of_fit(x, r, d.noise_N).p;
   };
   d.base_lack_of_fit_p = structure_left(d.base);

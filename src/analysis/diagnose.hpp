@@ -24,10 +24,6 @@
 
 namespace afm::analysis {
 
-/// sigma of white noise on a smooth signal: rms of first differences / sqrt(2). nullopt for
-/// fewer than 3 values.
-std::optional<double> difference_noise(const std::vector<double>& values);
-
 /// The noise floor pooled from the rows before contact (first differences) and the residual
 /// r_i at x_i of the fit over the contact rows (each row against the line through its
 /// neighbours), so that every row of the curve counts, not the few before contact.

@@ -9,13 +9,6 @@
 
 namespace afm::analysis {
 
-std::optional<double> difference_noise(const std::vector<double>& v) {
-  if (v.size() < 3) return std::nullopt;
-  double s = 0;
-  for (std::size_t i = 1; i < v.size(); ++i) s += (v[i] - v[i - 1]) * (v[i] - v[i - 1]);
-  return std::sqrt(s / (v.size() - 1) / 2.0);
-}
-
 NoiseEstimate pooled_noise(const std::vector<double>& baseline, const std::vector<double>& x,
                            const std::vector<double>& r) {
   if (x.size() != r.size()) throw std::invalid_argument("pooled_noise: sizes differ");

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 #include <nlohmann/json.hpp>
 
@@ -46,6 +47,21 @@ struct BatchSpec {
   std::vector<std::string> ok_status;  ///< statuses that count as success ("converged" | "ok")
   nlohmann::json settings = nlohmann::json::object(); ///< the options, for the .json
 };
+
+/// The fields a command's options share (out, case_path, data, data_options->format, threads,
+/// quiet: FitCli and EstimateCli), for `command` writing OUT/<table>.csv.
+template <class Cli> BatchSpec batch_spec(std::string command, std::string table, const Cli& o) {
+  BatchSpec spec;
+  spec.command = std::move(command);
+  spec.table = std::move(table);
+  spec.out = o.out;
+  spec.case_path = o.case_path;
+  spec.data = o.data;
+  spec.format_given = !o.data_options->format.empty();
+  spec.threads = o.threads;
+  spec.quiet = o.quiet;
+  return spec;
+}
 
 /// Status of a file whose format the reader cannot identify (it is not DATA): it does not count
 /// against the exit code. A file that is identified and cannot be read is "unreadable".

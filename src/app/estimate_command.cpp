@@ -60,15 +60,7 @@ int run_estimate_batch(const EstimateCli& o, const std::vector<BatchFile>& files
   model::make_model(c);
   analysis::check_estimate_route(o.route, c);
   const analysis::DeformationOptions dopt = deformation_options(*o.data_options);
-  BatchSpec spec;
-  spec.command = "estimate";
-  spec.table = "estimates";
-  spec.out = o.out;
-  spec.case_path = o.case_path;
-  spec.data = o.data;
-  spec.format_given = !o.data_options->format.empty();
-  spec.threads = o.threads;
-  spec.quiet = o.quiet;
+  BatchSpec spec = batch_spec("estimate", "estimates", o);
   // The properties of the case's form first (a failed route has none), then any other a route gives.
   if (c.shell.youngs_modulus && c.shell.thickness) spec.properties = {"youngs_modulus", "thickness"};
   else spec.properties = {"area_dilatation_modulus", "bending_modulus"};

@@ -102,15 +102,7 @@ int run_fit_batch(const FitCli& o, const std::vector<BatchFile>& files) {
   apply_overrides(c, o.run);
   const analysis::FitOptions fo = fit_options(o, c);
   const analysis::DeformationOptions dopt = deformation_options(*o.data_options);
-  BatchSpec spec;
-  spec.command = "fit";
-  spec.table = "fits";
-  spec.out = o.out;
-  spec.case_path = o.case_path;
-  spec.data = o.data;
-  spec.format_given = !o.data_options->format.empty();
-  spec.threads = o.threads;
-  spec.quiet = o.quiet;
+  BatchSpec spec = batch_spec("fit", "fits", o);
   const std::vector<std::string> free = analysis::check_fit_request(c, fo);
   spec.properties = free;
   spec.properties.push_back("contact_offset_m");
