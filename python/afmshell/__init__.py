@@ -11,6 +11,14 @@ SolverError (a solve that failed), each with the command line's message.
 """
 import math as _math
 import numbers as _numbers
+import sys as _sys
+
+try:
+    import numpy as _numpy  # noqa: F401  (the compiled part returns numpy arrays)
+except ImportError as _e:
+    raise ImportError(f"afmshell needs numpy, which {_sys.executable} does not have: run the interpreter the module "
+                      "was built for (Debian's /usr/bin/python3 with python3-numpy, docs/python.md) or install "
+                      "numpy for this one") from _e
 
 from ._afmshell import (Case, CaseError, DataError, SolverError, case_keys, curve, diagnose, estimate,
                         fit, import_file, sweep)

@@ -1,5 +1,6 @@
 """The Python module against the command line (issue 16). Run by CTest (python_module, label
 slow) with PYTHONPATH at build-dir/python, AFMSHELL_BIN and AFM_SOURCE_DIR set."""
+import ast
 import csv
 import json
 import math
@@ -342,3 +343,17 @@ def test_sweep_stops_on_keyboard_interrupt(definity):
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
     assert time.monotonic() - t0 < 10  # 40 curves would take half a minute
+
+
+def test_readme_five_lines_run():
+    """The README's Python example, as written, from the source folder."""
+    readme = (SOURCE / "README.md").read_text()
+    section = readme[readme.index("### From Python"):]
+    block = section[section.index("```python\n") + 10:]
+    block = block[:block.index("```")]
+    assert len(block.strip().splitlines()) == 5
+    r = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True, cwd=SOURCE)
+    assert r.returncode == 0, r.stderr
+    status, _, record = r.stdout.partition(" ")
+    assert status == "converged"
+    assert ast.literal_eval(record)["value"] == pytest.approx(5.8e-16, rel=1e-3)  # the case's kb, simulated and fitted back
