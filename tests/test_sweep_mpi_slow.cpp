@@ -68,10 +68,15 @@ class SweepMpi : public ::testing::Test {
 TEST_F(SweepMpi, TwoRanksWriteTheSerialTableAndCurves) {
   std::string out;
   ASSERT_EQ(testcases::run_afmshell(args(dir + "/serial") + " -q", dir, out), 0) << out;
-  const int rc = run_mpi(mpirun, args(dir + "/mpi"), dir, out);
+  const int rc = run_mpi(mpirun, args(dir + "/mpi") + " -v", dir, out);
   if (built_without_mpi(rc, out)) GTEST_SKIP() << "afmshell was built without MPI (AFM_MPI=OFF or no MPI found): " << out;
   ASSERT_EQ(rc, 0) << out;
   EXPECT_EQ(count(out, "afmshell sweep:"), 1u) << out; // rank 1 prints nothing
+  // -v: rank 0 names the points it computed, the even ones; rank 1 computed the odd ones
+  EXPECT_EQ(count(out, "  point 0: complete"), 1u) << out;
+  EXPECT_EQ(count(out, "  point 2: complete"), 1u) << out;
+  EXPECT_EQ(count(out, "  point 1: "), 0u) << out;
+  EXPECT_EQ(count(out, "  point 3: "), 0u) << out;
   EXPECT_NE(out.find("2 MPI ranks"), std::string::npos) << out;
   EXPECT_NE(out.find("4 computed"), std::string::npos) << out;
 
