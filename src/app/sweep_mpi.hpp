@@ -48,7 +48,7 @@ class SweepRanks {
 
  private:
   int rank_ = 0, size_ = 1;
-  bool initialised_ = false;
+  [[maybe_unused]] bool initialised_ = false; // MPI_Init called (never without MPI)
   std::string refused_;
 };
 
