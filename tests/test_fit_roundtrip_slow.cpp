@@ -109,10 +109,10 @@ TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
 constexpr int cheap_elements = 200, cheap_fem_points = 40, cheap_curve_points = 20;
 
 TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
-  // chi and kb separate only far into the curve: over Delta_C <= 1 um (40 rows) the fit gives
-  // chi +- 50 % with correlation -0.998 (PA^ = 23: the gas, not chi, carries the force beyond
-  // Reissner's line); the case's whole range, 1.7 um, gives chi +- 1.5 %, kb +- 0.7 % at 1 %
-  // noise and 1000 rows (docs/fitting.md).
+  // chi and kb separate only far into the curve (1 % noise, 1000 rows): to Delta_C = 1 um chi
+  // +- 10 %, correlation -0.998; to 1.3 um +- 3.2 %; to the case's end, 1.7 um, +- 1.5 % (kb
+  // +- 0.7 %). The gas (PA^ = 23) stiffens the curve as chi's cubic term does: isobaric, the
+  // same 1 um give chi +- 3.3 % (docs/fitting.md, "Round trips").
   model::Case truth = testcases::repo_case("lipid_abousaleh_fig9"); // chi = 7.7e-3 N/m, kb = 1.76e-15 N m
   truth.run.integrator = "odeint";
   const auto data = fem_data(truth, 1.7e-6, 1000, 0.01, 4, cheap_elements, cheap_fem_points);
@@ -146,10 +146,11 @@ TEST(FitRoundTrip, BiSphereYoungsModulusBelowBuckling) {
 
 TEST(FitRoundTrip, PahPssYoungsModulusAndThicknessThroughBuckling) {
   // To 125 nm, 25 nm past buckling: E +- 1.0 %, h +- 0.36 % at 2 % noise, 1000 rows. Below
-  // buckling (to 95 nm) the same fit gives E +- 3.9 %, h +- 2.3 %, correlation -0.996: the
-  // Reissner slope pins E h^2, only the gas and the curve's nonlinearity part them; the
-  // buckling point (Delta/h at the snap, eqn 15) pins h. E and h stay correlated (-0.98) but
-  // each is determined; the weak direction stays near E h^2 = const.
+  // buckling (to 95 nm) the same fit gives E +- 3.9 %, h +- 2.3 %, correlation -0.996 (the
+  // same isobaric: not the gas): the Reissner slope pins E h^2 and only the curve's bending
+  // away from the line before the snap parts them. The buckling point (Delta ~ 2 h per pole,
+  // eqn 15) pins h; E and h stay correlated (-0.98) but each is determined, and the weak
+  // direction stays near E h^2 = const.
   model::Case truth = testcases::repo_case("pahpss_fig4"); // E = 252 MPa, h = 25 nm
   truth.run.integrator = "odeint";
   std::optional<double> buckling;
