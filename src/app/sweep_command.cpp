@@ -1,7 +1,9 @@
 // `afmshell sweep`: one curve per point of a grid over case keys and dimensionless groups, on a
 // pool of threads; DIR/sweep.csv, DIR/sweep.json, DIR/points/NNNN/ (docs/sweeps.md).
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -10,6 +12,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 
 #include "app/commands.hpp"
@@ -67,6 +70,14 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   return {i, n};
 }
 
+/// The CPUs this process may run on: its affinity mask (mpirun binds each rank to one core by
+/// default, Slurm to the task's CPUs), else the hardware threads.
+int usable_cpus() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 /// The case file's text and every override: what makes two runs' base cases the same.
 std::string case_identity(const SweepOptions& o) {
   std::ifstream f(o.case_path, std::ios::binary);
@@ -115,7 +126,7 @@ sim::SweepSpec make_spec(const SweepOptions& o, const SweepRanks& ranks) {
   s.grid = sim::make_grid(std::move(axes), s.base);
   for (std::size_t i = 0; i < s.grid.size(); ++i) model::make_model(sim::point_case(s.base, s.grid, i));
   s.at_m = parse_at(o.at);
-  s.threads = o.threads;
+  s.threads = o.threads > 0 ? o.threads : usable_cpus();
   s.point_timeout_s = o.point_timeout;
   s.case_identity = case_identity(o);
   s.dir = o.out_dir.empty() ? "out/" + s.base.name + "-sweep" : o.out_dir;
@@ -137,6 +148,10 @@ void print_header(const sim::SweepSpec& s, const SweepRanks& ranks) {
   if (slices > 1)
     std::printf("  shard %zu of %zu: the points with index %% %zu == %zu\n", s.shard % slices, slices, slices,
                 s.shard % slices);
+  if (ranks.parallel() && s.threads > usable_cpus())
+    std::printf("  note: --threads %d but rank 0 may run on %d CPU%s (the launcher's binding): add --bind-to none "
+                "or --map-by slot:PE=%d to mpirun\n",
+                s.threads, usable_cpus(), usable_cpus() == 1 ? "" : "s", s.threads);
   if (ranks.parallel() && slices == 1)
     std::printf("  %zu MPI ranks: rank r computes the points with index %% %zu == r; rank 0 writes the table\n", size,
                 size);
@@ -257,7 +272,8 @@ void add_sweep_command(CLI::App& app) {
       ->required()
       ->allow_extra_args(false)
       ->take_all();
-  sub->add_option("--threads,-j", o->threads, "worker threads (default: the machine's hardware threads)")
+  sub->add_option("--threads,-j", o->threads, "worker threads (default: the CPUs this process may run on: the hardware threads, or the "
+                  "CPUs Slurm or mpirun bound it to)")
       ->check(CLI::Range(1, 1024));
   sub->add_option("--at", o->at, "Delta_C values at which the table gives F, e.g. 50nm,100nm");
   sub->add_option("--out,-o", o->out_dir, "output directory (default out/<case name>-sweep)");
