@@ -78,14 +78,16 @@ Case.from_dict = staticmethod(_from_dict)
 
 
 def to_pandas(result):
-    """A pandas DataFrame of a curve(), import_file() or fit()["rows"] result's arrays (the
-    metadata stays behind, in .attrs["metadata"]). Needs pandas (Debian: python3-pandas)."""
+    """A pandas DataFrame of a curve(), import_file(), sweep() or fit()["rows"] result's columns
+    (the metadata stays behind, in .attrs["metadata"]; a sweep's curves in .attrs["curves"]).
+    Needs pandas (Debian: python3-pandas)."""
     import pandas as pd  # optional dependency
 
     rows = result.get("rows", result) if isinstance(result, dict) else result
-    columns = {k: v for k, v in rows.items() if k != "metadata" and hasattr(v, "__len__")
+    columns = {k: v for k, v in rows.items() if k not in ("metadata", "curves") and hasattr(v, "__len__")
                and not isinstance(v, (str, dict))}
     frame = pd.DataFrame(columns)
-    if isinstance(result, dict) and "metadata" in result:
-        frame.attrs["metadata"] = result["metadata"]
+    for key in ("metadata", "curves"):
+        if isinstance(result, dict) and key in result:
+            frame.attrs[key] = result[key]
     return frame

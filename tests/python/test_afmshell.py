@@ -317,6 +317,12 @@ def test_sweep_is_the_cli_sweep_csv(definity, tmp_path):
         assert py["curves"][i]["delta_c_m"].tolist() == record["delta_c_m"]
         assert py["curves"][i]["force_N"].tolist() == record["force_N"]
     assert py["metadata"]["grid"]["points"] == 2 and py["metadata"]["counts"]["status"] == {"complete": 2}
+    try:
+        import pandas  # noqa: F401  (optional: Debian's python3-pandas)
+        frame = afmshell.to_pandas(py)
+        assert list(frame.columns) == header and len(frame) == 2
+    except ImportError:
+        pass
 
     r = cli("sweep", DEFINITY, "--vary", "radius=", "-q", "--out", tmp_path / "bad", cwd=tmp_path)
     assert r.returncode == 2
