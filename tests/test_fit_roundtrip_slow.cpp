@@ -1,17 +1,16 @@
 // The fit's round trip without the inverse crime (issue 11, "What it must show"): curves
-// generated with the FEM solver on a fine mesh (600 elements), sampled at 1000 rows with
-// Gaussian noise of 1-2 % of F_max (fixed seeds), fitted with the shooting solver (odeint)
-// from starts 35-40 % off, the contact shift free. Noise-free FEM data come back to 1e-6 (the
-// two solvers agree), so what remains is statistical: the tolerances are 5 % and 4 standard
-// errors, and the standard errors of these settings are 1-2 % (docs/fitting.md).
+// generated with the FEM solver (200 elements, 40 points), sampled at 1000 rows with Gaussian
+// noise of 1-2 % of F_max (fixed seeds), fitted with the shooting solver (odeint, 20-point
+// curves) from starts 20-40 % off, the contact shift free: chi and kb for Definity and
+// Abou-Saleh, E (h known) for PAH/PSS and biSphere below buckling, E and h for PAH/PSS through
+// buckling. 200 elements agree with 800 to 1e-6 of F and noise-free FEM data come back to 1e-4
+// in every parameter (the two solvers agree; 600 elements and 40-point curves gave the same
+// fits to 4 digits at twice the cost), so what remains is statistical: the tolerances are 5 %
+// and 4 standard errors, and the standard errors of these settings are 0.3-1.5 %
+// (docs/fitting.md, "Round trips").
 // Also: the forward-difference Jacobian against a central difference and against the curve's
 // implicit-function derivatives (--jacobian ift), once.
 // Also: `afmshell fit` end to end (the estimators' start, fit.json's contract, fit.csv, fit.png).
-// Takes 37 s CPU on the 2-core machine, 50-75 s wall (lipid 19 s, polymer 22 s, derivatives 9 s,
-// command 26 s wall with another job running).
-// The other parameter sets of the issue (Abou-Saleh, biSphere, PAH/PSS E and h through
-// buckling) on cheaper settings: 200 elements, 40-point FEM curves, 20-point shooting curves,
-// starts 20-35 % off; ~23 s CPU together (docs/fitting.md, "Round trips").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,13 +31,13 @@
 namespace afm {
 namespace {
 
-/// `truth`'s curve from the FEM solver (`elements`, `points`) at `rows` rows up to `top`, with
-/// Gaussian noise of `noise` x F_max.
+/// `truth`'s curve from the FEM solver (200 elements, 40 points) at `rows` rows up to `top`,
+/// with Gaussian noise of `noise` x F_max; `buckling` gets the FEM curve's buckling point.
 analysis::DeformationData fem_data(model::Case truth, double top, int rows, double noise, unsigned seed,
-                                   int elements = 600, int points = 60, std::optional<double>* buckling = nullptr) {
+                                   std::optional<double>* buckling = nullptr) {
   truth.run.solver = model::SolverKind::Fem;
-  truth.run.segments = elements;
-  truth.run.points = points;
+  truth.run.segments = 200;
+  truth.run.points = 40;
   truth.run.max_deformation = top * 1.02;
   const sim::SimulatedCurve s = sim::simulate(truth);
   EXPECT_TRUE(s.complete) << s.reason;
@@ -61,7 +60,7 @@ analysis::FitOptions fit_options(std::vector<std::string> free) {
   analysis::FitOptions o;
   o.free = std::move(free);
   o.start = "case";
-  o.curve_points = 40;
+  o.curve_points = 20;
   o.profile_points = 0;
   return o;
 }
@@ -103,11 +102,6 @@ TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
   expect_recovered(r.values[0], 252e6);
 }
 
-// The cheaper settings of the three tests below. The mesh: 200 elements agree with 800 to
-// 1e-6 of F (PAH/PSS, biSphere) and 1e-8 (Abou-Saleh); noise-free data come back to 1e-4 in
-// every parameter. 20 curve points: the same noise-free fits are no further off.
-constexpr int cheap_elements = 200, cheap_fem_points = 40, cheap_curve_points = 20;
-
 TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
   // chi and kb separate only far into the curve (1 % noise, 1000 rows): to Delta_C = 1 um chi
   // +- 10 %, correlation -0.998; to 1.3 um +- 3.2 %; to the case's end, 1.7 um, +- 1.5 % (kb
@@ -115,13 +109,11 @@ TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
   // same 1 um give chi +- 3.3 % (docs/fitting.md, "Round trips").
   model::Case truth = testcases::repo_case("lipid_abousaleh_fig9"); // chi = 7.7e-3 N/m, kb = 1.76e-15 N m
   truth.run.integrator = "odeint";
-  const auto data = fem_data(truth, 1.7e-6, 1000, 0.01, 4, cheap_elements, cheap_fem_points);
+  const auto data = fem_data(truth, 1.7e-6, 1000, 0.01, 4);
   model::Case start = truth;
   sim::set_key(start, "area_dilatation_modulus", 7.7e-3 * 1.3);
   sim::set_key(start, "bending_modulus", 1.76e-15 * 0.7);
-  auto o = fit_options({"area_dilatation_modulus", "bending_modulus"});
-  o.curve_points = cheap_curve_points;
-  const auto r = analysis::fit(data, start, o);
+  const auto r = analysis::fit(data, start, fit_options({"area_dilatation_modulus", "bending_modulus"}));
   ASSERT_TRUE(r.converged()) << r.reason;
   std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
   expect_recovered(r.values[0], 7.7e-3);
@@ -133,12 +125,10 @@ TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
 TEST(FitRoundTrip, BiSphereYoungsModulusBelowBuckling) {
   model::Case truth = testcases::repo_case("bisphere_table1a"); // E = 6 GPa, h = 36 nm; buckling at Delta_C ~ 177 nm
   truth.run.integrator = "odeint";
-  const auto data = fem_data(truth, 150e-9, 1000, 0.02, 5, cheap_elements, cheap_fem_points);
+  const auto data = fem_data(truth, 150e-9, 1000, 0.02, 5);
   model::Case start = truth;
   sim::set_key(start, "youngs_modulus", 6e9 * 0.65);
-  auto o = fit_options({"youngs_modulus"});
-  o.curve_points = cheap_curve_points;
-  const auto r = analysis::fit(data, start, o);
+  const auto r = analysis::fit(data, start, fit_options({"youngs_modulus"}));
   ASSERT_TRUE(r.converged()) << r.reason;
   std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
   expect_recovered(r.values[0], 6e9);
@@ -154,15 +144,13 @@ TEST(FitRoundTrip, PahPssYoungsModulusAndThicknessThroughBuckling) {
   model::Case truth = testcases::repo_case("pahpss_fig4"); // E = 252 MPa, h = 25 nm
   truth.run.integrator = "odeint";
   std::optional<double> buckling;
-  const auto data = fem_data(truth, 125e-9, 1000, 0.02, 6, cheap_elements, cheap_fem_points, &buckling);
+  const auto data = fem_data(truth, 125e-9, 1000, 0.02, 6, &buckling);
   ASSERT_TRUE(buckling);
   EXPECT_LT(*buckling, 0.85 * 125e-9); // a fifth of the rows past the snap
   model::Case start = truth;
   sim::set_key(start, "youngs_modulus", 252e6 * 1.2);
   sim::set_key(start, "thickness", 25e-9 * 0.9);
-  auto o = fit_options({"youngs_modulus", "thickness"});
-  o.curve_points = cheap_curve_points;
-  const auto r = analysis::fit(data, start, o);
+  const auto r = analysis::fit(data, start, fit_options({"youngs_modulus", "thickness"}));
   ASSERT_TRUE(r.converged()) << r.reason;
   std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
   expect_recovered(r.values[0], 252e6);
