@@ -7,4 +7,9 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target afmshell
+# The Python module too where pybind11 was found (docs/python.md), so `import afmshell` works
+# after this script as after the tests' build.
+if cmake --build build --target help | grep -q '_afmshell'; then
+  cmake --build build -j"$(nproc)" --target _afmshell
+fi
 build/afmshell curve cases/definity_fig7.toml --out out/definity

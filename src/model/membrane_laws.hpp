@@ -155,7 +155,8 @@ struct MembraneLaw {
   /// Solves tension_s(l1, l2) = tau for l1 in [1e-3, 1e3] (double precision; Boost.Math's
   /// safeguarded Newton from `guess`, TOMS 748 on the bracket where the tension falls with l1).
   /// Returns false when no root is found; the caller turns that into a recoverable failure.
-  bool stretch_s_for_tension(double tau, double l2, double guess, double& l1) const;
+  /// dtau_dl1 (where given) receives d tension_s / d l1 at the root.
+  bool stretch_s_for_tension(double tau, double l2, double guess, double& l1, double* dtau_dl1 = nullptr) const;
 };
 
 } // namespace afm::model

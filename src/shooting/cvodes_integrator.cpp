@@ -90,6 +90,10 @@ class CvodesMemory {
       : n_(n), ns_(n_sens), nq_(n_quad) {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     y_ = N_VNew_Serial(n, ctx_);
+    // Fused vector kernels (linear combinations, scale-add of several vectors in one call):
+    // CVODES's internal vectors are cloned from y_ and inherit them; on 7-element vectors the
+    // per-call overhead of the separate operations is a large part of a step.
+    N_VEnableFusedOps_Serial(y_, SUNTRUE);
     atol_ = N_VNew_Serial(n, ctx_);
     N_VConst(0.0, y_);
     const bool adams = method == Multistep::Adams;

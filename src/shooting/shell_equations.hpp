@@ -56,12 +56,11 @@ int close_state(const model::Model& m, double s0, const T* y, const T& zcs, Clos
   c.tau_s = (y[NR] * cpsi - y[NZ] * spsi) / r - c.g;
   // lambda_s from the membrane law: Newton in double, then one step in T, which carries the
   // derivatives of the implicit function exactly (the residual vanishes at the root).
-  double l_star = 0.0;
-  if (!m.law.stretch_s_for_tension(value_of(c.tau_s), value_of(c.lam_phi), value_of(c.lam_phi), l_star))
+  double l_star = 0.0, dtau_dl = 0.0;
+  if (!m.law.stretch_s_for_tension(value_of(c.tau_s), value_of(c.lam_phi), value_of(c.lam_phi), l_star, &dtau_dl))
     return 1;
-  const auto dt = m.law.tension_s(Dual<1>::variable(l_star, 0), Dual<1>(value_of(c.lam_phi)));
   const T l0(l_star);
-  c.lam_s = l0 - (m.law.tension_s(l0, c.lam_phi) - c.tau_s) / dt.d[0];
+  c.lam_s = l0 - (m.law.tension_s(l0, c.lam_phi) - c.tau_s) / dtau_dl;
   c.tau_phi = m.law.tension_phi(c.lam_s, c.lam_phi);
   return 0;
 }
