@@ -1,0 +1,26 @@
+#include "path/acceptance.hpp"
+
+#include <cmath>
+
+namespace afm::path {
+
+bool acceptable(const Observables& o, const model::Model& m, std::string& why) {
+  const double vals[] = {o.force, o.force_equator, o.overpressure, o.volume, o.total_energy(), o.z_cs};
+  for (double v : vals)
+    if (!std::isfinite(v)) { why = "non-finite observable"; return false; }
+  if (m.cantilever.potential.regularised(o.min_gap)) {
+    why = "the film at the cantilever thinned into the regularised zone of the potential (gap " +
+          std::to_string(o.min_gap) + " R0)";
+    return false;
+  }
+  // In the equatorially symmetric half problem south_pole_height is the mirrored pole gap, at
+  // least min_gap under the same potential: the check adds nothing there and costs nothing.
+  if (m.substrate.potential.regularised(o.south_pole_height)) {
+    why = "the film at the substrate thinned into the regularised zone of the potential (south-pole gap " +
+          std::to_string(o.south_pole_height) + " R0)";
+    return false;
+  }
+  return true;
+}
+
+} // namespace afm::path
