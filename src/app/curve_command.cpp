@@ -189,7 +189,7 @@ int run_curve(CurveOptions o) {
   for (double d : c.run.snapshots) snaps_hat.push_back(d / L);
   // A curve stopped on its budget solves nothing more: its snapshots are its own points' shapes.
   const auto profiles =
-      path::snapshot_profiles(*solver, curve, snaps_hat, curve.budget_stop == path::BudgetStop::None);
+      path::snapshot_profiles(*solver, m, curve, snaps_hat, curve.budget_stop == path::BudgetStop::None);
   watchdog.reset(); // the solves are done: from here on nothing may remove the staged run
   interrupts.reset(); // and a signal ends the process as it would have without afmshell
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

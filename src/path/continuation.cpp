@@ -2,9 +2,25 @@
 #include "path/continuation.hpp"
 
 #include <cmath>
+#include "path/acceptance.hpp"
 #include "path/tracer.hpp"
 
 namespace afm::path {
+namespace {
+
+/// The snapshot's own solve passes the test every point of the curve passed.
+bool accepted(EquilibriumSolver& solver, const model::Model& m, const Eigen::VectorXd& u, std::string& failure) {
+  std::string why;
+  try {
+    if (acceptable(solver.observe(u), m, why)) return true;
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  failure = "the equilibrium at the requested Delta_C is not acceptable: " + why;
+  return false;
+}
+
+} // namespace
 
 ForceCurve trace_curve(EquilibriumSolver& solver, const model::Model& m, const PathSettings& s) {
   RunBudget budget(s.budget);
@@ -17,7 +33,7 @@ ForceCurve trace_curve(EquilibriumSolver& solver, const model::Model& m, const P
   return t.run();
 }
 
-std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
+std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const model::Model& m, const ForceCurve& curve,
                                         const std::vector<double>& delta_c, bool solve) {
   std::vector<Snapshot> out;
   if (curve.points.empty()) return out;
@@ -34,6 +50,7 @@ std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const ForceCu
       const SolveSummary sum = solver.solve({ControlKind::CantileverPosition, curve.z_cs_zero - d}, u);
       snap.exact = sum.ok;
       if (!sum.ok) snap.failure = "no equilibrium at the requested Delta_C: " + sum.message;
+      else snap.exact = accepted(solver, m, u, snap.failure);
     } else if (!snap.exact) {
       snap.failure = "not solved: the curve stopped on its budget";
     }

@@ -96,9 +96,10 @@ struct Snapshot {
 
 /// Shapes at the requested Delta_C^ values, each solved at exactly that cantilever position
 /// from the nearest point of the curve (with `solve` false, no solve: the nearest point's);
-/// where that solve fails, the nearest point's own shape with its own Delta_C^ and the failure
-/// said. One entry per request (none when the curve has no point).
-std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const ForceCurve& curve,
+/// where that solve fails or its state is not acceptable (path/acceptance.hpp, as for the
+/// curve's points), the nearest point's own shape with its own Delta_C^ and the failure said.
+/// One entry per request (none when the curve has no point).
+std::vector<Snapshot> snapshot_profiles(EquilibriumSolver& solver, const model::Model& m, const ForceCurve& curve,
                                         const std::vector<double>& delta_c, bool solve = true);
 
 } // namespace afm::path
