@@ -17,9 +17,11 @@ bool MembraneLaw::stretch_s_for_tension(double tau, double l2, double guess, dou
   // compression, below its minimum) Newton walks to the bracket's end; TOMS 748 on the
   // sign-change bracket [1e-3, 1e3] then finds the root. The bracket's ends are evaluated only
   // then: this runs at every right-hand-side call of the shooting integration.
+  double last_x = 0.0, last_r = 0.0, last_dr = 0.0; // the last evaluation
   auto f = [&](double x) {
     const auto t = tension_s(Dual<1>::variable(x, 0), Dual<1>(l2));
-    return std::make_tuple(t.v - tau, t.d[0]);
+    last_x = x, last_r = t.v - tau, last_dr = t.d[0];
+    return std::make_tuple(last_r, last_dr);
   };
   auto converged = [&](double x) {
     const auto [r, dr] = f(x);
@@ -33,6 +35,13 @@ bool MembraneLaw::stretch_s_for_tension(double tau, double l2, double guess, dou
   std::uintmax_t iterations = 100;
   try {
     l1 = boost::math::tools::newton_raphson_iterate(f, x0, lo, hi, digits, iterations);
+    // Where Newton's own last step (not a bisection) led to l1 and was below 1e-12 l1, l1 is
+    // within ~1e-24 of the root: its derivative is the last one, good to 1e-12.
+    const double step = last_dr > 0.0 ? last_r / last_dr : 0.0;
+    if (last_dr > 0.0 && std::abs(last_x - step - l1) <= 1e-15 * l1 && std::abs(step) <= 1e-12 * l1) {
+      if (dtau_dl1) *dtau_dl1 = last_dr;
+      return true;
+    }
     if (converged(l1)) return true;
   } catch (const boost::math::evaluation_error&) {
   }

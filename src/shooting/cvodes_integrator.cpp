@@ -3,10 +3,10 @@
 // forward sensitivities (Jacobian passes) with an analytic sensitivity right-hand side
 // (ySdot_i = J yS_i + df/dparam_i) and errors in the sensitivities controlled
 // (SUNDIALS-NOTES.md pitfalls 1 and 2). Adams-Moulton with fixed-point iteration is the
-// default: the shell equations are not stiff at the step sizes rtol = 1e-8 needs (their
-// fundamental solutions grow and decay like exp(+-s/l_B) over many steps), and BDF, limited to
-// order 5, takes 3-4x the steps (docs/benchmarks.md). BDF uses Newton with the dense direct
-// solver and the problem's analytic Jacobian.
+// default for all three: the shell equations are not stiff at the step sizes rtol = 1e-8 needs
+// (their fundamental solutions grow and decay like exp(+-s/l_B) over many steps), and BDF,
+// limited to order 5, takes 3-4x the steps (docs/benchmarks.md). BDF (a setting) uses Newton
+// with the dense direct solver and the problem's analytic Jacobian.
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -123,6 +123,7 @@ class CvodesMemory {
       if (adams) {
         NLSsens_ = SUNNonlinSol_FixedPointSens(ns_ + 1, y_, 0, ctx_);
         check(CVodeSetNonlinearSolverSensSim(mem_, NLSsens_), "CVodeSetNonlinearSolverSensSim");
+        check(CVodeSetNonlinConvCoef(mem_, set.sensitivity_nonlin_coef), "CVodeSetNonlinConvCoef");
       }
       // d y_i / d x_k is of size atol_i / atol_k: scale the sensitivity tolerances so.
       for (int k = 0; k < ns_; ++k)

@@ -20,8 +20,16 @@ struct IntegratorSettings {
   long max_steps = 20000;    ///< per segment; more is a failure (recoverable: Newton backs off)
   /// CVODES: the family for residual passes (states, quadratures) and for the Jacobian pass
   /// (states with forward sensitivities), and the largest order (0: the family's own, 5 / 12).
+  /// Adams for the Jacobian passes too (fixed-point iteration on the states and sensitivities,
+  /// error control on both): 1.2-2x faster than BDF with the dense solver on every benchmark
+  /// case, the Jacobians as accurate (docs/benchmarks.md, issue 9 item 5).
   Multistep state_method = Multistep::Adams;
-  Multistep sensitivity_method = Multistep::Bdf;
+  Multistep sensitivity_method = Multistep::Adams;
+  /// The fixed-point corrector's convergence coefficient in the Adams Jacobian passes
+  /// (CVodeSetNonlinConvCoef). CVODES's 0.1 leaves a lipid shell's d F / d w0 1.5e-4 off the
+  /// central difference of two curves (tests/test_curve_derivatives.cpp, limit 1e-4); 0.03 gives
+  /// 3e-5 (BDF: 9e-5) for 7 % more time than 0.1.
+  double sensitivity_nonlin_coef = 0.03;
   int max_order = 0;
   /// Tolerances of the residual passes relative to rtol / atol.
   double state_tolerance_ratio = 1.0;
@@ -55,7 +63,8 @@ class SegmentIntegrator {
 std::unique_ptr<SegmentIntegrator> make_cvodes_integrator(const IntegratorSettings& settings);
 std::unique_ptr<SegmentIntegrator> make_odeint_integrator(const IntegratorSettings& settings);
 
-/// "cvodes": Adams-Moulton (or BDF) with a dense direct solver, analytic sensitivity right-hand side.
+/// "cvodes": Adams-Moulton with fixed-point iteration (or BDF with a dense direct solver), analytic
+/// sensitivity right-hand side.
 /// "odeint": Boost.Odeint Runge-Kutta-Fehlberg 7(8) on the state and variational equations.
 std::unique_ptr<SegmentIntegrator> make_integrator(const std::string& name,
                                                    const IntegratorSettings& settings);
