@@ -9,7 +9,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target afmshell
 # The Python module too where pybind11 was found (docs/python.md), so `import afmshell` works
 # after this script as after the tests' build.
-if cmake --build build --target help | grep -q '_afmshell'; then
+targets=$(cmake --build build --target help)   # whole, so that grep -q cannot break the pipe
+if grep -q '_afmshell' <<<"$targets"; then
   cmake --build build -j"$(nproc)" --target _afmshell
 fi
 build/afmshell curve cases/definity_fig7.toml --out out/definity
