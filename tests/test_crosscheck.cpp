@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include "io/case_file.hpp"
 #include "problems/run_curve.hpp"
 #include "problems/run_fem_curve.hpp"
+#include "problems/cases.hpp"
+#include "sim/solver_factory.hpp"
 
 using namespace afm;
 namespace fs = std::filesystem;
@@ -238,4 +241,32 @@ TEST(Crosscheck, UnknownUnitsGiveAClearError) {
   EXPECT_DOUBLE_EQ(ok.delta_c[0], 1e-8);
   EXPECT_DOUBLE_EQ(ok.force[0], 2e-9);
   fs::remove_all(dir);
+}
+
+TEST(Crosscheck, AnExactSolveMustPassTheAcceptanceTest) {
+  // The soft shell's short curve; then an exact solve inside it, with the model's acceptance
+  // test (passes, as the curve's points did), without it, and against a copy of the model whose
+  // cantilever potential is regularised below a gap of 1 R0 (every state in the film's zone).
+  model::Case c = testcases::soft_shell();
+  c.run.integrator = "odeint";
+  c.run.max_deformation = 20e-9;
+  c.run.points = 5;
+  const model::Model m = model::make_model(c);
+  nlohmann::json settings;
+  auto solver = sim::make_solver(m, c, settings);
+  const path::ForceCurve curve = path::trace_curve(*solver, m, sim::path_settings(c, m));
+  ASSERT_TRUE(curve.complete) << curve.reason;
+  const double d = 0.5 * (curve.points[1].delta_c + curve.points[2].delta_c);
+
+  const analysis::ExactSolve with = analysis::solve_at_delta_c(*solver, curve, d, &m);
+  ASSERT_TRUE(with.ok) << with.how;
+  const analysis::ExactSolve without = analysis::solve_at_delta_c(*solver, curve, d);
+  ASSERT_TRUE(without.ok) << without.how;
+  EXPECT_NEAR(with.obs.force, without.obs.force, 1e-8 * std::abs(without.obs.force)); // the same state, to Newton's tolerance
+
+  model::Model strict = m;
+  strict.cantilever.potential.delta_reg = 1.0;
+  const analysis::ExactSolve refused = analysis::solve_at_delta_c(*solver, curve, d, &strict);
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.how.find("not acceptable: the film at the cantilever thinned"), std::string::npos) << refused.how;
 }

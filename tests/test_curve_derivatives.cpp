@@ -49,7 +49,7 @@ std::vector<double> curve_difference(const model::Case& c, const std::string& ke
     Traced t = trace(q, pole_to_pole);
     EXPECT_TRUE(t.curve.complete) << t.curve.reason;
     for (double d : delta_c_si) {
-      const analysis::ExactSolve ex = analysis::solve_at_delta_c(*t.solver, t.curve, d / t.m->scales.length);
+      const analysis::ExactSolve ex = analysis::solve_at_delta_c(*t.solver, t.curve, d / t.m->scales.length, t.m.get());
       EXPECT_TRUE(ex.ok) << ex.how;
       F[side].push_back(ex.obs.force * t.m->scales.force());
     }

@@ -1,5 +1,6 @@
 // Comparison of two force-deformation curves; see curve_compare.hpp.
 #include "analysis/curve_compare.hpp"
+#include "path/acceptance.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -179,7 +180,8 @@ double interpolation_error(const path::ForceCurve& c, size_t i, double d) {
 }
 } // namespace
 
-ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d) {
+ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d,
+                            const model::Model* m) {
   ExactSolve r;
   const auto& p = curve.points;
   if (p.empty()) {
@@ -199,12 +201,19 @@ ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCu
     starts = {best};
   }
   std::string why;
+  // A converged u is the answer where its state is acceptable; else `why` says so.
   auto done = [&](Eigen::VectorXd& u, const std::string& how) {
+    const path::Observables o = solver.observe(u);
+    std::string reject;
+    if (m && !path::acceptable(o, *m, reject)) {
+      why = "the state " + how + " is not acceptable: " + reject;
+      return false;
+    }
     r.ok = true;
     r.u = std::move(u);
-    r.obs = solver.observe(r.u);
+    r.obs = o;
     r.how = how;
-    return r;
+    return true;
   };
   // The state interpolated linearly inside the bracket (the tracer's own secant predictor).
   if (const size_t i = first_bracket(curve, d); i > 0) {
@@ -212,16 +221,17 @@ ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCu
     Eigen::VectorXd u = p[i - 1].u + t * (p[i].u - p[i - 1].u);
     ++r.newton_solves;
     const auto sum = solver.solve(target, u);
-    if (sum.ok) return done(u, "from the state interpolated between points " + std::to_string(i - 1) + " and " +
-                                   std::to_string(i));
-    why = sum.message;
+    if (sum.ok && done(u, "from the state interpolated between points " + std::to_string(i - 1) + " and " +
+                              std::to_string(i)))
+      return r;
+    if (!sum.ok) why = sum.message;
   }
   for (size_t k : starts) {
     Eigen::VectorXd u = p[k].u;
     ++r.newton_solves;
     const auto sum = solver.solve(target, u);
-    if (sum.ok) return done(u, "from point " + std::to_string(k));
-    why = sum.message;
+    if (sum.ok && done(u, "from point " + std::to_string(k))) return r;
+    if (!sum.ok) why = sum.message;
   }
   // Pole-height control inside the bracket (the tracer's own control, well posed where a fixed
   // z_cs is not: across the force drop of buckling), secant on the pole height until z_cs is
@@ -237,9 +247,12 @@ ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCu
       const auto sum = solver.solve({path::ControlKind::PoleHeight, cn}, u);
       if (!sum.ok) { why = sum.message; break; }
       const double zn = solver.control_value(path::ControlKind::CantileverPosition, u);
-      if (std::abs(zn - target.value) <= 1e-12)
-        return done(u, "by pole-height control between points " + std::to_string(i - 1) + " and " +
-                           std::to_string(i) + " (" + std::to_string(it + 1) + " secant steps, z_cs to 1e-12 R0)");
+      if (std::abs(zn - target.value) <= 1e-12) {
+        if (done(u, "by pole-height control between points " + std::to_string(i - 1) + " and " +
+                        std::to_string(i) + " (" + std::to_string(it + 1) + " secant steps, z_cs to 1e-12 R0)"))
+          return r;
+        break;
+      }
       ua = std::move(ub); ca = cb; za = zb;
       ub = std::move(u); cb = cn; zb = zn;
     }
@@ -267,7 +280,7 @@ ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCu
       u = guess;
       z_prev = z;
     }
-    if (ok) return done(u, "from point " + std::to_string(k0) + " in " + std::to_string(n) + " substeps");
+    if (ok && done(u, "from point " + std::to_string(k0) + " in " + std::to_string(n) + " substeps")) return r;
   }
   r.how = "every start failed (last: " + why + ")";
   return r;
@@ -283,7 +296,7 @@ SampledCurve sample_curve(path::EquilibriumSolver& solver, const model::Model& m
   const double L = m.scales.length, Fs = m.scales.force();
   for (size_t k = 0; k < delta_c.size(); ++k) {
     const double d = delta_c[k] / L;
-    ExactSolve ex = solve_at_delta_c(solver, curve, d);
+    ExactSolve ex = solve_at_delta_c(solver, curve, d, &m);
     std::optional<path::Observables> ob;
     double err = 0.0;
     if (ex.ok) {

@@ -61,7 +61,11 @@ struct ExactSolve {
   std::string how;       ///< which guess converged, or why every one failed
   int newton_solves = 0; ///< equilibrium solves spent
 };
-ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d);
+/// With `m`, a converged state must also pass path::acceptable (path/acceptance.hpp), as every
+/// point of the curve did; one that does not is refused like a failed solve and the next start
+/// tried.
+ExactSolve solve_at_delta_c(path::EquilibriumSolver& solver, const path::ForceCurve& curve, double d,
+                            const model::Model* m = nullptr);
 
 /// Samples a traced curve at the given Delta_C values [m] (see the header comment). When
 /// last_u is given it receives the solution at the last Delta_C (empty if that was interpolated).

@@ -151,7 +151,8 @@ int run_crosscheck(CrosscheckOptions o) {
       std::vector<double> dgrid;
       for (std::size_t k = 0; k < grid.size(); k += std::max<std::size_t>(1, grid.size() / 10)) dgrid.push_back(grid[k]);
       try {
-        derivatives = compare_derivatives(c, dkeys, {a.solver.get(), &a.curve, a.name}, {b.solver.get(), &b.curve, b.name},
+        derivatives = compare_derivatives(c, dkeys, {a.solver.get(), &a.curve, a.name, &m},
+                                          {b.solver.get(), &b.curve, b.name, &m},
                                           dgrid, o.derivative_tolerance);
       } catch (const std::runtime_error& e) {
         throw Stopped(std::string("--derivatives: ") + e.what());

@@ -17,7 +17,7 @@ path::ForceCurve exact_points(const DerivativeTrace& t, const std::vector<double
   path::ForceCurve out;
   out.points.push_back(t.curve->points.front());
   for (double d : grid_hat) {
-    const analysis::ExactSolve ex = analysis::solve_at_delta_c(*t.solver, *t.curve, d);
+    const analysis::ExactSolve ex = analysis::solve_at_delta_c(*t.solver, *t.curve, d, t.model);
     if (!ex.ok) {
       char buf[80];
       std::snprintf(buf, sizeof buf, "%s: no exact solve at Delta_C^ = %.5g: ", t.name.c_str(), d);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/case.hpp"
+#include "model/model.hpp"
 #include "path/continuation.hpp"
 #include "path/equilibrium_solver.hpp"
 
@@ -16,6 +17,7 @@ struct DerivativeTrace {
   path::EquilibriumSolver* solver;
   const path::ForceCurve* curve;
   std::string name;
+  const model::Model* model = nullptr; ///< where given, exact solves must pass path::acceptable
 };
 
 struct DerivativeComparison {
