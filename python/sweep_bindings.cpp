@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include <pybind11/stl.h>
 
@@ -31,16 +30,7 @@ std::vector<std::string> texts(const py::object& v) {
 std::vector<double> at_values(const py::object& at) {
   std::vector<double> out;
   if (at.is_none()) return out;
-  if (py::isinstance<py::str>(at)) {
-    const std::string text = at.cast<std::string>();
-    std::stringstream ss(text);
-    for (std::string item; std::getline(ss, item, ',');) {
-      if (item.find_first_not_of(" \t") == std::string::npos)
-        throw std::invalid_argument("--at " + text + ": an empty value; expected Delta_C values such as 50nm,100nm");
-      out.push_back(io::parse_quantity(item, io::Dimension::Length, "--at"));
-    }
-    return out;
-  }
+  if (py::isinstance<py::str>(at)) return sim::parse_at_list(at.cast<std::string>());
   if (!py::isinstance<py::sequence>(at)) return {*quantity(at, io::Dimension::Length, "--at")};
   for (const py::handle& v : at.cast<py::sequence>()) out.push_back(*quantity(v, io::Dimension::Length, "--at"));
   return out;

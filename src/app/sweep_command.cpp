@@ -38,18 +38,6 @@ struct SweepOptions {
   bool resume = false, fresh = false, quiet = false, verbose = false;
 };
 
-std::vector<double> parse_at(const std::string& text) {
-  std::vector<double> out;
-  if (text.empty()) return out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (item.find_first_not_of(" \t") == std::string::npos)
-      throw std::invalid_argument("--at " + text + ": an empty value; expected Delta_C values such as 50nm,100nm");
-    out.push_back(io::parse_quantity(item, io::Dimension::Length, "--at"));
-  }
-  return out;
-}
-
 /// --shard i/n, or Slurm's array task (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of
 /// SLURM_ARRAY_TASK_COUNT) when the option is absent and those are set; else 0/1.
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
@@ -125,7 +113,7 @@ sim::SweepSpec make_spec(const SweepOptions& o, const SweepRanks& ranks) {
   for (const std::string& v : o.vary) axes.push_back(sim::parse_axis(v));
   s.grid = sim::make_grid(std::move(axes), s.base);
   for (std::size_t i = 0; i < s.grid.size(); ++i) model::make_model(sim::point_case(s.base, s.grid, i));
-  s.at_m = parse_at(o.at);
+  s.at_m = sim::parse_at_list(o.at);
   s.threads = o.threads > 0 ? o.threads : usable_cpus();
   s.point_timeout_s = o.point_timeout;
   s.case_identity = case_identity(o);

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/units.hpp"
@@ -48,6 +49,18 @@ std::vector<std::string> key_inputs(const std::string& key) {
 }
 
 } // namespace
+
+std::vector<double> parse_at_list(const std::string& text) {
+  std::vector<double> out;
+  if (text.empty()) return out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item.find_first_not_of(" \t") == std::string::npos)
+      throw std::invalid_argument("--at " + text + ": an empty value; expected Delta_C values such as 50nm,100nm");
+    out.push_back(io::parse_quantity(item, io::Dimension::Length, "--at"));
+  }
+  return out;
+}
 
 SweepAxis parse_axis(std::string_view text) {
   const std::string where = "--vary " + std::string(text);

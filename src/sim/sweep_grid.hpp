@@ -29,6 +29,11 @@ struct SweepAxis {
 /// wrong and what is allowed (the syntax, the keys and groups, N >= 1, positive log ends, units).
 SweepAxis parse_axis(std::string_view text);
 
+/// Parses an `--at` text, Delta_C values such as "50nm,100nm" (lengths, SI without a unit);
+/// empty text: none. Throws std::invalid_argument "--at TEXT: ..." for an empty item or a bad
+/// length.
+std::vector<double> parse_at_list(const std::string& text);
+
 /// Upper bounds, so a typo cannot ask for a billion curves.
 inline constexpr std::size_t kMaxAxisValues = 100000, kMaxSweepPoints = 1000000;
 
