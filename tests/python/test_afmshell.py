@@ -219,8 +219,9 @@ def test_example_script_writes_its_figures(tmp_path):
     assert "diagnosis: " in r.stdout and "sweep: kb = " in r.stdout
 
 
-def test_curve_stops_on_keyboard_interrupt(definity):
-    """A signal handler that raises during afmshell.curve stops the curve at its next solve."""
+def seconds_until_interrupted(delay, call):
+    """Runs call() with a SIGALRM handler raising KeyboardInterrupt after `delay` s; asserts the
+    call ends by it and returns the seconds it took."""
     import signal
     import time
 
@@ -228,15 +229,21 @@ def test_curve_stops_on_keyboard_interrupt(definity):
         raise KeyboardInterrupt
 
     old = signal.signal(signal.SIGALRM, interrupt)
-    signal.setitimer(signal.ITIMER_REAL, 0.3)
+    signal.setitimer(signal.ITIMER_REAL, delay)
     t0 = time.monotonic()
     try:
         with pytest.raises(KeyboardInterrupt):
-            afmshell.curve(definity, points=5000, integrator="odeint")
+            call()
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
-    assert time.monotonic() - t0 < 10  # 5000 points would take minutes
+    return time.monotonic() - t0
+
+
+def test_curve_stops_on_keyboard_interrupt(definity):
+    """A signal handler that raises during afmshell.curve stops the curve at its next solve."""
+    took = seconds_until_interrupted(0.3, lambda: afmshell.curve(definity, points=5000, integrator="odeint"))
+    assert took < 10  # 5000 points would take minutes
 
 
 @pytest.mark.parametrize("name, options", [
@@ -333,22 +340,9 @@ def test_sweep_is_the_cli_sweep_csv(definity, tmp_path):
 
 def test_sweep_stops_on_keyboard_interrupt(definity):
     """A signal handler that raises during afmshell.sweep stops it after the point being solved."""
-    import signal
-    import time
-
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
-
-    old = signal.signal(signal.SIGALRM, interrupt)
-    signal.setitimer(signal.ITIMER_REAL, 0.2)
-    t0 = time.monotonic()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            afmshell.sweep(definity, vary="bending_modulus=1e-16:1e-15:40", threads=1, points=60, integrator="odeint")
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
-    assert time.monotonic() - t0 < 10  # 40 curves would take half a minute
+    took = seconds_until_interrupted(0.2, lambda: afmshell.sweep(definity, vary="bending_modulus=1e-16:1e-15:40",
+                                                                 threads=1, points=60, integrator="odeint"))
+    assert took < 10  # 40 curves would take half a minute
 
 
 def test_readme_five_lines_run():
