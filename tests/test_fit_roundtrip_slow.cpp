@@ -90,16 +90,22 @@ TEST(FitRoundTrip, LipidShellChiAndKbFromAFemCurve) {
   EXPECT_LE(r.iterations, 10);
 }
 
-TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
-  model::Case truth = testcases::repo_case("pahpss_fig4"); // E = 252 MPa, h = 25 nm; buckling at Delta_C ~ 125 nm
+/// E alone (h known) from a FEM curve to `top` with 2 % noise, fitted from 0.65 E.
+void expect_youngs_modulus_recovered(const std::string& stem, double E, double top, unsigned seed) {
+  model::Case truth = testcases::repo_case(stem);
   truth.run.integrator = "odeint";
-  const auto data = fem_data(truth, 100e-9, 1000, 0.02, 2);
+  const auto data = fem_data(truth, top, 1000, 0.02, seed);
   model::Case start = truth;
-  sim::set_key(start, "youngs_modulus", 252e6 * 0.65);
+  sim::set_key(start, "youngs_modulus", E * 0.65);
   const auto r = analysis::fit(data, start, fit_options({"youngs_modulus"}));
   ASSERT_TRUE(r.converged()) << r.reason;
   std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
-  expect_recovered(r.values[0], 252e6);
+  expect_recovered(r.values[0], E);
+}
+
+TEST(FitRoundTrip, PolymerShellYoungsModulusBelowBuckling) {
+  // pahpss_fig4: E = 252 MPa, h = 25 nm; buckling at Delta_C ~ 125 nm
+  expect_youngs_modulus_recovered("pahpss_fig4", 252e6, 100e-9, 2);
 }
 
 TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
@@ -123,15 +129,8 @@ TEST(FitRoundTrip, AbouSalehChiAndKbFromTheWholeCurve) {
 }
 
 TEST(FitRoundTrip, BiSphereYoungsModulusBelowBuckling) {
-  model::Case truth = testcases::repo_case("bisphere_table1a"); // E = 6 GPa, h = 36 nm; buckling at Delta_C ~ 177 nm
-  truth.run.integrator = "odeint";
-  const auto data = fem_data(truth, 150e-9, 1000, 0.02, 5);
-  model::Case start = truth;
-  sim::set_key(start, "youngs_modulus", 6e9 * 0.65);
-  const auto r = analysis::fit(data, start, fit_options({"youngs_modulus"}));
-  ASSERT_TRUE(r.converged()) << r.reason;
-  std::printf("  %d iterations, %d curves\n", r.iterations, r.curves);
-  expect_recovered(r.values[0], 6e9);
+  // bisphere_table1a: E = 6 GPa, h = 36 nm; buckling at Delta_C ~ 177 nm
+  expect_youngs_modulus_recovered("bisphere_table1a", 6e9, 150e-9, 5);
 }
 
 TEST(FitRoundTrip, PahPssYoungsModulusAndThicknessThroughBuckling) {
