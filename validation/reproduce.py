@@ -974,6 +974,115 @@ class IntegratorAgreement:
         return [Row(claim, paper, code, "", AGREES if x <= 1e-4 else DIFFERS)]
 
 
+@dataclass
+class InputSweep:
+    """An input the paper does not print, found from where it moves afmshell's buckling point: before
+    the case's own curve, `afmshell sweep --vary KEY=v1,...` on the case file, then the piecewise-linear
+    root of buckling Delta_C(value) at `target` (`sweep_root`); the case then runs with that root in
+    place of its file's value (`derived_case_file`)."""
+    key: str            # a case key of `afmshell sweep --vary` (here the [effects] key `prestretch`)
+    section: str        # the case file's section that holds it
+    values: tuple
+    target: float       # Delta_C [m] of the buckling point the value must give
+    target_source: str
+    points: int         # per curve of the sweep
+    max_deformation: float
+    target_range: tuple = ()   # a measured range of Delta_C [m] whose ends are also solved for (the note)
+
+    def command(self, binary, case_file, out_dir, integrator):
+        return [binary, "sweep", case_file, "--vary", "%s=%s" % (self.key, ",".join("%.10g" % v for v in self.values)),
+                "--threads", "1", "--points", str(self.points), "--max-deformation", "%.6g nm" % (
+                    self.max_deformation / NM), "--out", out_dir, "--fresh", "--quiet"] + (
+            ["--integrator", integrator] if integrator else [])
+
+
+def sweep_root(csv_path, key, target):
+    """The sweep's table and the root: {"table": [(value, buckling Delta_C or None, status)], "root",
+    "bracket", "why"}. The root is linear between the two neighbouring values whose buckling points
+    bracket target, on the run of points from the first value on where the buckling point rises
+    monotonically (beyond it the tracer's criterion may mark a later event); root None with the reason
+    otherwise."""
+    table = []
+    with open(csv_path) as f:
+        for row in csv.DictReader(f):
+            b = row["buckling_delta_c_m"]
+            table.append((float(row[key]), float(b) if b else None, row["status"]))
+    out = {"table": table, "root": None, "bracket": None, "why": ""}
+    for (v0, b0, _), (v1, b1, _) in zip(table, table[1:]):
+        if b0 is None or b1 is None or b1 <= b0:
+            out["why"] = "afmshell's buckling point does not rise monotonically from %s = %.8g to %.8g" % (
+                key, v0, v1)
+            break
+        if b0 <= target <= b1:
+            out["root"] = v0 + (v1 - v0) * (target - b0) / (b1 - b0)
+            out["bracket"] = ((v0, b0), (v1, b1))
+            out["why"] = ""
+            break
+    else:
+        out["why"] = "no two neighbouring values of the sweep bracket Delta_C = %s" % length(target)
+    return out
+
+
+def read_sweep(r):
+    """The Result's sweep (sweep_root of OUT/<case>/sweep/sweep.csv), or None."""
+    sw = r.spec.sweep
+    path = os.path.join(r.out_dir, "sweep", "sweep.csv")
+    return sweep_root(path, sw.key, sw.target) if sw and os.path.exists(path) else None
+
+
+LAPLACE_WATER = 0.072  # N/m, air-water surface tension: the Laplace pressure 2 sigma / R0 of a bare bubble
+
+
+@dataclass
+class SweptInput:
+    """The root of the case's InputSweep and what it implies (metadata.json "effects"): information,
+    the decisive rows are the buckling rows of the curve run at the root."""
+    kind = "paper"
+
+    def numbers(self, r, _all):
+        s = read_sweep(r)
+        if not (s and s["root"] is not None and r.meta):
+            return {}
+        e = r.meta.get("effects", {})
+        return {"prestretch_root_minus_1": s["root"] - 1.0,
+                "unloaded_tension_N_per_m": e.get("unloaded_tension_N_per_m"),
+                "prestress_overpressure_Pa": e.get("prestress_overpressure_Pa")}
+
+    def rows(self, r, _all):
+        sw = r.spec.sweep
+        claim = "%s that puts afmshell's buckling point at Delta_C = %s (%s): root of a sweep" % (
+            sw.key, length(sw.target), sw.target_source)
+        paper = "not printed"
+        s = read_sweep(r)
+        if s is None:
+            return [pending(claim, paper, "the sweep gave no table: %s" % r.sweep_error)]
+        table = "; ".join("%.6g: %s" % (v, length(b) if b is not None else "none (%s)" % st) for v, b, st in s["table"])
+        sweep_note = "sweep (%s: afmshell's buckling Delta_C; %d points to %s per curve): %s." % (
+            sw.key, sw.points, length(sw.max_deformation), table)
+        if s["root"] is None:
+            return [Row(claim, paper, "no root: %s" % s["why"], "", DIFFERS, sweep_note)]
+        (v0, b0), (v1, b1) = s["bracket"]
+        code = "%s = 1 + %.3g (linear between %.6g: %s and %.6g: %s)" % (
+            sw.key, s["root"] - 1, v0, length(b0), v1, length(b1))
+        ends = [sweep_root(os.path.join(r.out_dir, "sweep", "sweep.csv"), sw.key, x)["root"] for x in sw.target_range]
+        if ends and None not in ends:
+            sweep_note += " The measured range Delta_C = %s-%s needs %s = 1 + %.2g ... 1 + %.2g." % (
+                length(sw.target_range[0]), length(sw.target_range[-1]), sw.key, ends[0] - 1, ends[-1] - 1)
+        e = r.meta.get("effects", {}) if r.meta else {}
+        if e.get("unloaded_tension_N_per_m") is not None:
+            p_over, t0 = e["prestress_overpressure_Pa"], e["unloaded_tension_N_per_m"]
+            code += "; T0 = %.3g N/m, P_over = %.3g kPa" % (t0, p_over / 1e3)
+            sweep_note += (" At the root (metadata.json): unloaded tension T0 = %.3g N/m, Laplace overpressure "
+                           "2 T0 / R0 = %.3g kPa (the gas at %.3g atm), stress-free radius R0 - %s; that is %.2g of "
+                           "the Laplace pressure 2 x %.3g N/m / R0 = %.3g kPa of a bare air bubble of this radius in "
+                           "water, and a membrane stress T0 / h = %.3g MPa."
+                           % (t0, p_over / 1e3, (r.meta["case"]["fluid"]["ambient_pressure_Pa"] + p_over) / 101325,
+                              length(r.radius - e["stress_free_radius_m"]), p_over / (2 * LAPLACE_WATER / r.radius),
+                              LAPLACE_WATER, 2 * LAPLACE_WATER / r.radius / 1e3,
+                              t0 / r.thickness / 1e6 if r.thickness else float("nan")))
+        return [Row(claim, paper, code, "", INFORMATION, sweep_note)]
+
+
 # --------------------------------------------------------------------------------------------
 # The table of paper cases.
 # --------------------------------------------------------------------------------------------
@@ -992,6 +1101,7 @@ class CaseSpec:
     reissner_claim: bool = True     # the paper claims a linear Reissner part for this case
     reissner_claim_why: str = ""    # the paper's words when it does not
     other_integrator: bool = False  # also run with the other integrator and compare the curves
+    sweep: InputSweep = None        # an unprinted input found by a sweep before the curve (run at the root)
 
 
 # Notes are written from the run's own numbers (metadata.json, curve.csv, the other runs), never typed.
@@ -1131,6 +1241,20 @@ CASES = {
         snapshots=(40 * NM, 66 * NM, 150 * NM, 200 * NM),
         snapshots_source="not printed; Fig. 5(c-e) show the linear regime (flat contact) and the dimple: "
                          "before, at and after the 66 nm buckling point"),
+    "bisphere_fig5b_prestress": CaseSpec(
+        figure="Fig. 5 (dash-dot)", title="biSphere PLA microbubble, buckling-point parameters with a pre-stress",
+        groups={},   # Table 1b's, checked on bisphere_table1b (a prestretch leaves them unchanged)
+        sweep=InputSweep("prestretch", "effects", tuple(1 + 2e-5 * k for k in range(6)), 66 * NM,
+                         "the measured buckling point the paper reads, Delta = 33 nm per pole; the dash-dot "
+                         "curve's own is not printed", points=300, max_deformation=150 * NM,
+                         target_range=(65 * NM, 70 * NM)),
+        claims=[SweptInput(),
+                BucklingAt(66 * NM, "dash-dot curve of Fig. 5(b), assumed at the measured Delta_C ~ 66 nm (the "
+                           "text prints no number for it)"),
+                BucklingInRange(32.5 * NM, 35 * NM, "measured (Glynos et al.): Delta_C = 65-70 nm, section III-A"),
+                DimpleAfterBuckling("as Fig. 5(c-e)")],
+        snapshots=(40 * NM, 66 * NM, 150 * NM, 200 * NM),
+        snapshots_source="as bisphere_table1b: before, at and after the 66 nm buckling point"),
     "definity_fig7": CaseSpec(
         figure="Figs. 7, 8", title="Definity lipid microbubble (Buchner Santos et al.)",
         groups={"kb_hat": "6.9e-4", "PA_hat": "1.1", "W0_hat": "5.2e-4", "gamma_hat": "0"},
@@ -1304,32 +1428,56 @@ def round_sig(x, digits):
 # --------------------------------------------------------------------------------------------
 # Running afmshell.
 # --------------------------------------------------------------------------------------------
-def derived_case_file(name, spec, out_dir):
-    """The case file to run: cases/<name>.toml, or a copy whose [run] snapshots are the paper's.
+def derived_case_file(name, spec, out_dir, override=None):
+    """The case file to run: cases/<name>.toml, or a copy whose [run] snapshots are the paper's and,
+    with override = (section, key, value), whose section.key is value (the root of the case's sweep).
 
-    Only the snapshot list changes (it chooses which shapes are written, nothing else)."""
+    Nothing else changes (snapshots choose which shapes are written, nothing else)."""
     source = os.path.join(ROOT, "cases", name + ".toml")
-    if spec.snapshots is None:
+    if spec.snapshots is None and override is None:
         return source
-    lines, out, in_run = open(source).read().splitlines(), [], False
-    snaps = "snapshots = [%s]" % ", ".join('"%.6g nm"' % (d / NM) for d in spec.snapshots)
+    lines, out, section = open(source).read().splitlines(), [], None
+    snaps = "snapshots = [%s]" % ", ".join('"%.6g nm"' % (d / NM) for d in spec.snapshots or ())
     for line in lines:
         header = re.match(r"\s*\[([^\]]+)\]", line)
         if header:
-            in_run = header.group(1).strip() == "run"
-        if in_run and re.match(r"\s*snapshots\s*=", line):
+            section = header.group(1).strip()
+        if spec.snapshots is not None and section == "run" and re.match(r"\s*snapshots\s*=", line):
             if "]" not in line:
                 raise ValueError("%s: multi-line snapshots are not handled" % source)
             continue
+        if override and section == override[0] and re.match(r"\s*%s\s*=" % re.escape(override[1]), line):
+            line = "%s = %.10g   # reproduce.py: the root of its sweep (the case file has %s)" % (
+                override[1], override[2], line.split("=", 1)[1].split("#")[0].strip())
         out.append(line)
-        if header and in_run:
+        if spec.snapshots is not None and header and section == "run":
             out.append(snaps + "   # reproduce.py: %s" % spec.snapshots_source)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, name + ".toml")
     with open(path, "w") as f:
-        f.write("# Derived by validation/reproduce.py from cases/%s.toml: only [run] snapshots differ.\n" % name)
+        f.write("# Derived by validation/reproduce.py from cases/%s.toml: only %s differ.\n" % (
+            name, " and ".join((["[run] snapshots"] if spec.snapshots is not None else []) +
+                               (["[%s] %s" % override[:2]] if override else []))))
         f.write("\n".join(out) + "\n")
     return path
+
+
+def run_sweep(name, spec, out_dir, binary, timeout):
+    """The case's InputSweep into out_dir/sweep (odeint: it agrees with CVODES to 1e-8 on the buckling
+    point); returns (root or None, run.json's "sweep" record)."""
+    sw = spec.sweep
+    cmd = sw.command(binary, os.path.join(ROOT, "cases", name + ".toml"), os.path.join(out_dir, "sweep"), "odeint")
+    t0 = time.time()
+    try:
+        p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+        rc, err = p.returncode, p.stderr.strip()
+    except subprocess.TimeoutExpired:
+        rc, err = TIMEOUT_RC, "the sweep timed out after %.0f s (--timeout)" % timeout
+    record = {"rc": rc, "stderr": err, "seconds": time.time() - t0, "command": cmd}
+    path = os.path.join(out_dir, "sweep", "sweep.csv")
+    root = sweep_root(path, sw.key, sw.target)["root"] if os.path.exists(path) else None
+    record["root"] = root
+    return root, record
 
 
 def load_existing(name, out_root):
@@ -1377,7 +1525,13 @@ def run_case(name, spec, out_root, reuse, binary, timeout, integrator=None, sub=
         info = json.load(open(log))
         return info["rc"], info["stderr"], info["seconds"]
     shutil.rmtree(out_dir, ignore_errors=True)
-    case_file = derived_case_file(name, spec, out_dir)
+    sweep = None
+    if spec.sweep and not sub:
+        root, sweep = run_sweep(name, spec, out_dir, binary, timeout)
+        case_file = derived_case_file(name, spec, out_dir, (spec.sweep.section, spec.sweep.key, root)
+                                      if root is not None else None)
+    else:
+        case_file = derived_case_file(name, spec, out_dir)
     cmd = [binary, "curve", case_file, "--out", out_dir, "--no-plot"] + (
         ["--integrator", integrator] if integrator else [])
     t0 = time.time()
@@ -1388,13 +1542,13 @@ def run_case(name, spec, out_root, reuse, binary, timeout, integrator=None, sub=
         rc, out = TIMEOUT_RC, e.stdout or ""
         out = out.decode() if isinstance(out, bytes) else out
         err = "timed out after %.0f s (--timeout)" % timeout
-    secs = time.time() - t0
+    secs = time.time() - t0 + (sweep["seconds"] if sweep else 0.0)  # the sweep is part of the case's run
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "run.log"), "w") as f:
         f.write("$ %s\n%s%s\n" % (" ".join(cmd), out, err))
     with open(os.path.join(out_dir, "run.json"), "w") as f:
-        json.dump({"rc": rc, "stderr": err, "seconds": secs, "command": cmd, "binary_built": built_at(binary)}, f,
-                  indent=1)
+        json.dump({"rc": rc, "stderr": err, "seconds": secs, "command": cmd, "binary_built": built_at(binary),
+                   "sweep": sweep}, f, indent=1)
     return rc, err, secs
 
 
@@ -1447,7 +1601,10 @@ class Result:
         self.name, self.spec, self.rc, self.stderr, self.seconds = name, spec, rc, stderr, seconds
         self.out_dir = out_dir
         log = os.path.join(out_dir, "run.json")
-        self.binary_built = json.load(open(log)).get("binary_built") if os.path.exists(log) else None
+        info = json.load(open(log)) if os.path.exists(log) else {}
+        self.binary_built = info.get("binary_built")
+        sweep = info.get("sweep") or {}
+        self.sweep_error = sweep.get("stderr") or "exit code %s" % sweep.get("rc", "-")
         meta_path = os.path.join(out_dir, "metadata.json")
         self.meta = json.load(open(meta_path)) if rc in (0, 3) and os.path.exists(meta_path) else None
         curve_path = os.path.join(out_dir, "curve.csv")
@@ -1969,6 +2126,61 @@ def draw_figure(r, fig_dir):
     return path
 
 
+FIG5B = (("bisphere_table1a", "k--", "dashed: Table 1a (E = 6 GPa, h = 36 nm)"),
+         ("bisphere_table1b", "k-", "solid: Table 1b (E = 48 GPa, h = 13 nm)"),
+         ("bisphere_fig5b_prestress", "k-.", "dash-dot: Table 1b with prestretch"))
+
+
+def sweep_figure_name(r):
+    return r.name + "_sweep.png"
+
+
+def draw_sweep_figure(r, all_results, fig_dir):
+    """Fig. 5(b) redrawn (the paper's three line styles, afmshell's buckling points) and the sweep
+    of the case's InputSweep: buckling Delta_C against the swept value, the target and the root."""
+    s = read_sweep(r)
+    if s is None:
+        return None
+    sw = r.spec.sweep
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
+    for name, style, label in FIG5B:
+        c = all_results.get(name)
+        if c is None or not c.has_curve:
+            continue
+        if name == r.name and s["root"] is not None:
+            label += " 1 + %.2g" % (s["root"] - 1)
+        ax.plot(c.raw["delta_c_m"] / NM, c.raw["force_N"] / 1e-9, style, lw=1.5, label=label)
+        if c.buckling:
+            ax.plot([c.buckling["delta_c"] / NM], [c.buckling["force"] / 1e-9], "ro")
+    ax.axvspan(65, 70, color="0.85", label="measured buckling, 65-70 nm")
+    ax.set_xlabel(r"$\Delta_C$ [nm]")
+    ax.set_ylabel("F [nN]")
+    ax.set_title("(a) Fig. 5(b) redrawn (red dots: afmshell's buckling points)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.grid(alpha=0.3)
+    v = np.array([x for x, b, _ in s["table"] if b is not None])
+    b = np.array([b for _, b, _ in s["table"] if b is not None])
+    bx.plot((v - 1) * 1e5, b / NM, "ko-", label="sweep (afmshell sweep, %d points to %s)" % (
+        sw.points, length(sw.max_deformation)))
+    bx.axhline(sw.target / NM, color="r", lw=0.8, ls=":", label="target %s" % length(sw.target))
+    bx.axhspan(65, 70, color="0.85", label="measured 65-70 nm")
+    if s["root"] is not None:
+        bx.plot([(s["root"] - 1) * 1e5], [sw.target / NM], "r*", ms=12, label="root 1 + %.3g" % (s["root"] - 1))
+    if r.buckling and s["root"] is not None:
+        bx.plot([(s["root"] - 1) * 1e5], [r.buckling["delta_c"] / NM], "bs", mfc="none",
+                label="the case's curve at the root")
+    bx.set_xlabel("(%s - 1) x 1e5" % sw.key)
+    bx.set_ylabel(r"buckling $\Delta_C$ [nm]")
+    bx.set_title("(b) buckling point against the pre-stress", fontsize=9)
+    bx.legend(fontsize=7, loc="lower right")
+    bx.grid(alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(fig_dir, sweep_figure_name(r))
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 # --------------------------------------------------------------------------------------------
 # The report.
 # --------------------------------------------------------------------------------------------
@@ -2228,6 +2440,10 @@ def write_report(results, all_results, path, out_root, elapsed, jobs, expected_p
         if r.has_curve:
             sections += ["Figure: [%s](%s)" % (os.path.basename(fig), fig) +
                          "; shapes: %s." % r.spec.snapshots_source, ""]
+        if r.spec.sweep:
+            sfig = os.path.relpath(os.path.join(out_root, "figures", sweep_figure_name(r)), os.path.dirname(path))
+            sections += ["Fig. 5(b) redrawn with this curve, and the sweep: [%s](%s)." % (
+                os.path.basename(sfig), sfig), ""]
         sections += rows_table(rows) + [""]
     commit = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip()
@@ -2335,6 +2551,9 @@ def main(argv):
         draw_figure(r, fig_dir)
     all_results = {name: load_existing(name, out_root) for name in CASES if name not in names}
     all_results.update({r.name: r for r in results})
+    for r in results:
+        if r.spec.sweep:
+            draw_sweep_figure(r, {k: v for k, v in all_results.items() if v is not None}, fig_dir)
     elapsed = time.time() - t0
     if not (args.reuse or args.only):
         with open(os.path.join(out_root, "last_run.json"), "w") as f:
