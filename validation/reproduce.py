@@ -988,6 +988,7 @@ class InputSweep:
     points: int         # per curve of the sweep
     max_deformation: float
     target_range: tuple = ()   # a measured range of Delta_C [m] whose ends are also solved for (the note)
+    curve_points: int = 100    # [run] points of the case's own curve at the root (its file keeps 100)
 
     def command(self, binary, case_file, out_dir, integrator):
         return [binary, "sweep", case_file, "--vary", "%s=%s" % (self.key, ",".join("%.10g" % v for v in self.values)),
@@ -1247,7 +1248,7 @@ CASES = {
         sweep=InputSweep("prestretch", "effects", tuple(1 + 2e-5 * k for k in range(6)), 66 * NM,
                          "the measured buckling point the paper reads, Delta = 33 nm per pole; the dash-dot "
                          "curve's own is not printed", points=300, max_deformation=150 * NM,
-                         target_range=(65 * NM, 70 * NM)),
+                         target_range=(65 * NM, 70 * NM), curve_points=400),
         claims=[SweptInput(),
                 BucklingAt(66 * NM, "dash-dot curve of Fig. 5(b), assumed at the measured Delta_C ~ 66 nm (the "
                            "text prints no number for it)"),
@@ -1428,13 +1429,14 @@ def round_sig(x, digits):
 # --------------------------------------------------------------------------------------------
 # Running afmshell.
 # --------------------------------------------------------------------------------------------
-def derived_case_file(name, spec, out_dir, override=None):
+def derived_case_file(name, spec, out_dir, overrides=()):
     """The case file to run: cases/<name>.toml, or a copy whose [run] snapshots are the paper's and,
-    with override = (section, key, value), whose section.key is value (the root of the case's sweep).
+    with overrides = [(section, key, value), ...], whose section.key are these values (the root of the
+    case's sweep, its points).
 
     Nothing else changes (snapshots choose which shapes are written, nothing else)."""
     source = os.path.join(ROOT, "cases", name + ".toml")
-    if spec.snapshots is None and override is None:
+    if spec.snapshots is None and not overrides:
         return source
     lines, out, section = open(source).read().splitlines(), [], None
     snaps = "snapshots = [%s]" % ", ".join('"%.6g nm"' % (d / NM) for d in spec.snapshots or ())
@@ -1446,9 +1448,10 @@ def derived_case_file(name, spec, out_dir, override=None):
             if "]" not in line:
                 raise ValueError("%s: multi-line snapshots are not handled" % source)
             continue
-        if override and section == override[0] and re.match(r"\s*%s\s*=" % re.escape(override[1]), line):
-            line = "%s = %.10g   # reproduce.py: the root of its sweep (the case file has %s)" % (
-                override[1], override[2], line.split("=", 1)[1].split("#")[0].strip())
+        for sec, key, value, why in overrides:
+            if section == sec and re.match(r"\s*%s\s*=" % re.escape(key), line):
+                line = "%s = %.10g   # reproduce.py: %s (the case file has %s)" % (
+                    key, value, why, line.split("=", 1)[1].split("#")[0].strip())
         out.append(line)
         if spec.snapshots is not None and header and section == "run":
             out.append(snaps + "   # reproduce.py: %s" % spec.snapshots_source)
@@ -1456,8 +1459,8 @@ def derived_case_file(name, spec, out_dir, override=None):
     path = os.path.join(out_dir, name + ".toml")
     with open(path, "w") as f:
         f.write("# Derived by validation/reproduce.py from cases/%s.toml: only %s differ.\n" % (
-            name, " and ".join((["[run] snapshots"] if spec.snapshots is not None else []) +
-                               (["[%s] %s" % override[:2]] if override else []))))
+            name, ", ".join((["[run] snapshots"] if spec.snapshots is not None else []) +
+                               ["[%s] %s" % o[:2] for o in overrides])))
         f.write("\n".join(out) + "\n")
     return path
 
@@ -1528,8 +1531,10 @@ def run_case(name, spec, out_root, reuse, binary, timeout, integrator=None, sub=
     sweep = None
     if spec.sweep and not sub:
         root, sweep = run_sweep(name, spec, out_dir, binary, timeout)
-        case_file = derived_case_file(name, spec, out_dir, (spec.sweep.section, spec.sweep.key, root)
-                                      if root is not None else None)
+        case_file = derived_case_file(name, spec, out_dir, [("run", "points", spec.sweep.curve_points,
+                                                             "the sweep's step along Delta_C")] +
+                                      ([(spec.sweep.section, spec.sweep.key, root, "the root of its sweep")]
+                                       if root is not None else []))
     else:
         case_file = derived_case_file(name, spec, out_dir)
     cmd = [binary, "curve", case_file, "--out", out_dir, "--no-plot"] + (
