@@ -9,10 +9,11 @@ target_link_libraries(reissner_table PRIVATE afm_core)
 # Not listed: pla_fig10_R5 (~90-190 s), definity_manufacturer (~40-320 s) and the two
 # film-sensitivity cases (~15 s each); the full reproduce.py run checks them (docs/reproduction.md
 # gives the times of the last run). Like the full report, the test runs odeint; definity_fig7 is
-# also run with CVODES and the two curves compared.
+# also run with CVODES and the two curves compared. bisphere_fig5b_prestress runs a 6-point
+# prestretch sweep before its curve (~18 s CPU in all).
 set(AFM_VALIDATION_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with matplotlib and numpy, for validation/")
 set(AFM_REPRODUCE_FAST_CASES
-    pahpss_fig4 bisphere_table1a bisphere_table1b definity_fig7 lipid_abousaleh_fig9
+    pahpss_fig4 bisphere_table1a bisphere_table1b bisphere_fig5b_prestress definity_fig7 lipid_abousaleh_fig9
     mf_fig11_mercade mf_fig11_eqn17 pla_fig10_R2 tabletennis_fig6
     teaching_reissner teaching_pogorelov teaching_cubic tabletennis_fig6_gas lipid_abousaleh_fig9_pa2p3)
 if(AFM_BUILD_TESTS)
