@@ -32,6 +32,11 @@ Usage (from the repository root, after `cmake --build build --target afmshell`):
 
 The buckling point is afmshell's own (metadata.json "buckling"); the script does not detect it.
 
+A case with an input the paper does not print (CaseSpec.sweep, e.g. the pre-stress of Fig. 5(b)'s
+dash-dot curve) first runs `afmshell sweep` over that input into OUT/<case>/sweep/ and is then run
+at the piecewise-linear root where afmshell's buckling point reaches the target (InputSweep,
+sweep_root); OUT/figures/<case>_sweep.png redraws Fig. 5(b) with it and plots the sweep.
+
 Rows are of four kinds, counted apart in the report's head: substantive claims of the paper, printed
 dimensionless groups (arithmetic on the inputs), teaching-case claims and code checks; information
 rows and the findings of sensitivity runs are shown but not counted. Every note is written from the
