@@ -43,6 +43,7 @@ file(GLOB_RECURSE AFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/shooting/*.cpp
   ${CMAKE_SOURCE_DIR}/src/fem/*.cpp
   ${CMAKE_SOURCE_DIR}/src/path/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/observe/*.cpp
   ${CMAKE_SOURCE_DIR}/src/analysis/*.cpp)
 add_library(afm_core STATIC ${AFM_CORE_SOURCES})
 set_target_properties(afm_core PROPERTIES POSITION_INDEPENDENT_CODE ON) # linked into the Python module

@@ -1,6 +1,7 @@
 // path::acceptable (path/acceptance.hpp): the test every state of a curve and every snapshot's
 // solve must pass. Each film is checked against its own wall's regularised zone (eqn 3 below
-// delta_reg), the substrate's at the south pole; a non-finite observable fails.
+// delta_reg), each at its smallest gap (for the substrate off the south pole too: a dimple);
+// a non-finite observable fails.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -23,7 +24,7 @@ path::Observables clear_of_both() {
   path::Observables o;
   o.z_cs = 2.0;
   o.pole_gap = o.min_gap = 1.5e-3;  // above the cantilever's delta_reg (1e-3)
-  o.south_pole_height = 2.5e-3;     // above the substrate's (2e-3)
+  o.south_pole_height = o.substrate_min_gap = 2.5e-3; // above the substrate's (2e-3)
   return o;
 }
 
@@ -37,9 +38,11 @@ TEST(Acceptance, EachFilmAgainstItsOwnRegularisedZone) {
   EXPECT_FALSE(path::acceptable(o, m, why));
   EXPECT_NE(why.find("cantilever"), std::string::npos) << why;
 
-  // 1.5e-3 is clear of the cantilever's zone but inside the substrate's.
+  // 1.5e-3 is clear of the cantilever's zone but inside the substrate's, here on a ring around
+  // a dimple at the substrate (the south pole itself still clear).
   o = clear_of_both();
-  o.south_pole_height = 1.5e-3;
+  o.substrate_min_gap = 1.5e-3;
+  o.substrate_min_gap_r = 0.2;
   EXPECT_FALSE(path::acceptable(o, m, why));
   EXPECT_NE(why.find("substrate"), std::string::npos) << why;
 

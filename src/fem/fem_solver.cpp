@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "fem/hyper_dual.hpp"
+#include "observe/observables.hpp"
 #include "model/dual.hpp"
 
 namespace afm::fem {
@@ -33,35 +34,6 @@ enum PointVar { PR = 0, PZ, PR1, PZ1, PR2, PZ2, PZCS, PP, N_PV };
 inline double val(double x) { return x; }
 template <int N> double val(const Dual<N>& x) { return x.v; }
 template <int N> double val(const HyperDual<N>& x) { return x.v; }
-
-/// Kinematics and the core's energies at one point of the meridian (docs/formulation.md s. 2):
-/// lambda_s = |x'|, lambda_phi = r / sin s0, (cos psi, -sin psi) = x' / lambda_s,
-/// psi' = (z' r'' - r' z'') / lambda_s^2, K_s = lambda_s kappa_s - 1 = psi' - 1,
-/// K_phi = lambda_phi kappa_phi - 1 = sin psi / sin s0 - 1 (no division by r: regular at the
-/// poles, where the quadrature points never sit).
-template <class T>
-struct Fields {
-  T ls, lphi, spsi, cpsi, dpsi, Ks, Kphi, W, Wb, wc, wc_r, wc_z, ws, ws_r, ws_z;
-};
-
-template <class T>
-bool fields(const model::Model& m, double s0, const T* q, const T& zcs, Fields<T>& f) {
-  using std::sqrt;
-  const double sn = std::sin(s0);
-  const T l2 = q[PR1] * q[PR1] + q[PZ1] * q[PZ1];
-  if (!(val(l2) > 0.0) || !(val(q[PR]) > 0.0) || !(sn > 0.0)) return false;
-  f.ls = sqrt(l2);
-  f.lphi = q[PR] / sn;
-  f.cpsi = q[PR1] / f.ls;
-  f.spsi = -q[PZ1] / f.ls;
-  f.dpsi = (q[PZ1] * q[PR2] - q[PR1] * q[PZ2]) / l2;
-  f.Ks = f.dpsi - 1.0;
-  f.Kphi = f.spsi / sn - 1.0;
-  f.W = m.law.energy(f.ls, f.lphi);
-  f.Wb = m.bending.energy(f.Ks, f.Kphi);
-  return m.cantilever.interaction(q[PR], q[PZ], zcs, f.wc, f.wc_r, f.wc_z) &&
-         m.substrate.interaction(q[PR], q[PZ], T(0.0), f.ws, f.ws_r, f.ws_z);
-}
 
 /// The part of the density that carries the constitutive laws and the potentials. For the
 /// second-order type the core's functions are evaluated on their own few arguments
@@ -558,123 +530,91 @@ path::SolveSummary FemSolver::solve(const path::Control& c, Eigen::VectorXd& u) 
   return sum;
 }
 
-path::Observables FemSolver::observe(const Eigen::VectorXd& u) {
-  path::Observables o;
-  const double zcs = u(index_zcs());
-  o.z_cs = zcs;
-  o.z_pole = coefficient(u, 1, 0);
-  o.overpressure = u(index_p());
-  {
-    double d, dr, dz;
-    m_.cantilever.gap(0.0, o.z_pole, zcs, d, dr, dz);
-    o.pole_gap = d;
-  }
+observe::MeridianPoint FemSolver::sample(const Point& pt) const {
+  // docs/formulation.md s. 2: lambda_s = |x'|, lambda_phi = r / sin s0,
+  // (cos psi, -sin psi) = x' / lambda_s, psi' = (z' r'' - r' z'') / lambda_s^2,
+  // K_s = psi' - 1, K_phi = sin psi / sin s0 - 1.
+  const double sn = std::sin(pt.s0);
+  const double l2 = pt.r1 * pt.r1 + pt.z1 * pt.z1;
+  if (!(l2 > 0.0) || !(pt.r > 0.0) || !(sn > 0.0)) throw std::runtime_error("fem: the shape leaves the physical domain");
+  ::afm::observe::MeridianPoint p;
+  p.s0 = pt.s0;
+  p.r = pt.r;
+  p.z = pt.z;
+  p.lam_s = std::sqrt(l2);
+  p.lam_phi = pt.r / sn;
+  p.n_r = -pt.z1 / p.lam_s;
+  p.n_z = pt.r1 / p.lam_s;
+  p.psi = std::atan2(p.n_r, p.n_z);
+  const double dpsi = (pt.z1 * pt.r2 - pt.r1 * pt.z2) / l2;
+  p.K_s = dpsi - 1.0;
+  p.K_phi = p.n_r / sn - 1.0;
+  p.kappa_s = dpsi / p.lam_s;
+  p.kappa_phi = p.n_r / pt.r;
+  p.tau_s = m_.law.tension_s(p.lam_s, p.lam_phi);
+  p.tau_phi = m_.law.tension_phi(p.lam_s, p.lam_phi);
+  p.m_s = m_.bending.moment_s(p.K_s, p.K_phi);
+  p.m_phi = m_.bending.moment_phi(p.K_s, p.K_phi);
+  return p;
+}
+
+observe::MeridianPoint FemSolver::pole_sample(bool north, const Eigen::VectorXd& u) const {
+  // At a pole r = 0 and r' = +-lambda_s: psi' = -z''/r' there, kappa_s = psi' / lambda_s.
+  const Point pt = point(u, north ? 0.0 : kPi);
+  ::afm::observe::MeridianPoint p;
+  p.s0 = pt.s0;
+  p.z = pt.z;
+  p.psi = north ? 0.0 : kPi;
+  p.n_z = north ? 1.0 : -1.0;
+  p.lam_s = p.lam_phi = std::hypot(pt.r1, pt.z1);
+  p.kappa_s = p.kappa_phi = (north ? -pt.z2 : pt.z2) / (pt.r1 * pt.r1);
+  p.K_s = p.K_phi = p.lam_s * p.kappa_s - 1.0;
+  p.tau_s = m_.law.tension_s(p.lam_s, p.lam_phi);
+  p.tau_phi = m_.law.tension_phi(p.lam_s, p.lam_phi);
+  p.m_s = m_.bending.moment_s(p.K_s, p.K_phi);
+  p.m_phi = m_.bending.moment_phi(p.K_s, p.K_phi);
+  return p;
+}
+
+// The FEM solution is sampled from its spline: the integrals with the Gauss rule the energy is
+// stationary under (the same points and weights as lagrangian(), so that the force identities
+// hold to solver tolerance), the points at samples_per_element even steps of each element.
+observe::Meridian FemSolver::meridian(const Eigen::VectorXd& u) {
+  ::afm::observe::Meridian mr;
+  mr.z_cs = u(index_zcs());
+  mr.overpressure = u(index_p());
   const auto& x = basis_.breaks();
-  double W = 0, Wb = 0, Wi = 0, area = 0, V = 0, Fc = 0, Fs = 0;
+  double V = 0;
   for (int e = 0; e < basis_.elements(); ++e) {
     const double xa = x[static_cast<size_t>(e)], hx = x[static_cast<size_t>(e) + 1] - xa;
     for (size_t g = 0; g < gauss_.x.size(); ++g) {
       const double s0 = kPi * (xa + hx * gauss_.x[g]), w = gauss_.w[g] * hx * kPi;
       const Point pt = point(u, s0);
-      const double q[N_PV] = {pt.r, pt.z, pt.r1, pt.z1, pt.r2, pt.z2, zcs, 0.0};
-      Fields<double> f;
-      if (!fields(m_, s0, q, zcs, f)) throw std::runtime_error("fem: the shape leaves the physical domain");
-      const double sn = std::sin(s0), dA = 2.0 * kPi * pt.r * f.ls; // deformed area per ds0
-      const double two_H = f.dpsi / f.ls + f.spsi / pt.r;          // kappa_s + kappa_phi
-      W += w * 2.0 * kPi * sn * f.W;
-      Wb += w * 2.0 * kPi * sn * f.Wb;
-      Wi += w * dA * (f.wc + f.ws);
-      area += w * dA;
-      V += w * (-kPi * pt.r * pt.r * pt.z1);
-      // eqn (6): traction (dw/dn + 2H w) n_z over the closed surface, n = (sin psi, cos psi)
-      Fc += w * dA * ((f.wc_r * f.spsi + f.wc_z * f.cpsi) + two_H * f.wc) * f.cpsi;
-      Fs += w * dA * ((f.ws_r * f.spsi + f.ws_z * f.cpsi) + two_H * f.ws) * f.cpsi;
+      ::afm::observe::Densities d;
+      if (!observe::densities(m_, sample(pt), mr.z_cs, d)) throw std::runtime_error("fem: a wall's gap is undefined on the shape");
+      mr.add_node(w, d);
+      V += w * (-kPi * pt.r * pt.r * pt.z1); // V = -pi int r^2 z' ds0
     }
   }
-  o.W_stretch = W;
-  o.W_bend = Wb;
-  o.W_int = Wi;
-  o.W_surface = m_.gamma * area;
-  o.volume = V;
-  o.W_gas = m_.fluid.compression_energy(V);
-  o.force = Fc;
-  // The second way (the FEM has no equator cut): the force transmitted to the substrate, minus
-  // the substrate's traction integrated over the whole shell. It equals the cantilever's force
-  // through the discrete equilibrium (the z-translation mode of the residual), so the two agree
-  // to solver tolerance plus the quadrature error of the traction identity.
-  o.force_equator = -Fs;
-  {
-    const Point p0 = point(u, 0.0);
-    o.pole_curvature = -p0.z2 / (p0.r1 * p0.r1); // kappa_s = psi'/lambda_s, psi' = -z''/r' at the pole
-    const Point p1 = point(u, kPi);
-    o.south_pole_curvature = p1.z2 / (p1.r1 * p1.r1); // r' = -lambda_s there
-    o.south_pole_height = p1.z;
-  }
-
-  // Contact measures from samples along the whole meridian.
-  const auto& pot = m_.cantilever.potential;
-  o.min_gap = o.pole_gap;
-  o.min_gap_r = 0.0;
-  o.contact_radius = 0.0;
+  mr.volume = V;
+  mr.points.push_back(pole_sample(true, u));
   const int ns = std::max(2, set_.samples_per_element);
-  std::vector<double> rs, ds, pis;
-  double max_pi = 0.0;
   for (int e = 0; e < basis_.elements(); ++e)
     for (int j = 1; j <= ns; ++j) {
+      if (e + 1 == basis_.elements() && j == ns) break; // the south pole
       const double s0 = kPi * (x[static_cast<size_t>(e)] + (x[static_cast<size_t>(e) + 1] - x[static_cast<size_t>(e)]) * j / ns);
-      const Point pt = point(u, s0);
-      double d, dr, dz;
-      m_.cantilever.gap(pt.r, pt.z, zcs, d, dr, dz);
-      const double ls = std::hypot(pt.r1, pt.z1);
-      const double spsi = ls > 0 ? -pt.z1 / ls : 0.0, cpsi = ls > 0 ? pt.r1 / ls : 1.0;
-      if (d < o.min_gap) { o.min_gap = d; o.min_gap_r = pt.r; }
-      const double pi_c = pot.slope(d) * (dr * spsi + dz * cpsi);
-      rs.push_back(pt.r);
-      ds.push_back(d);
-      pis.push_back(pi_c);
-      max_pi = std::max(max_pi, pi_c);
+      mr.points.push_back(sample(point(u, s0)));
     }
-  const double range = pot.kind == model::PotentialKind::AttractiveRepulsive ? pot.dA : o.min_gap;
-  for (size_t i = 0; i < rs.size(); ++i) {
-    const bool in_contact = pot.kind == model::PotentialKind::AttractiveRepulsive ? ds[i] < pot.dA : pis[i] > 1e-3 * max_pi;
-    if (in_contact) o.contact_radius = std::max(o.contact_radius, rs[i]);
-  }
-  o.ring_contact = o.min_gap_r > 0.0 && (o.pole_gap - o.min_gap) > range;
-  return o;
+  mr.points.push_back(pole_sample(false, u));
+  return mr;
+}
+
+path::Observables FemSolver::observe(const Eigen::VectorXd& u) {
+  return ::afm::observe::observables(meridian(u), m_);
 }
 
 path::Profile FemSolver::profile(const Eigen::VectorXd& u) {
-  path::Profile pr;
-  const double zcs = u(index_zcs());
-  const auto& x = basis_.breaks();
-  const int ns = std::max(2, set_.samples_per_element);
-  std::vector<double> s;
-  s.push_back(0.0);
-  for (int e = 0; e < basis_.elements(); ++e)
-    for (int j = 1; j <= ns; ++j)
-      s.push_back(kPi * (x[static_cast<size_t>(e)] + (x[static_cast<size_t>(e) + 1] - x[static_cast<size_t>(e)]) * j / ns));
-  s.back() = kPi;
-  for (double s0 : s) {
-    const Point pt = point(u, s0);
-    const bool pole = s0 <= 0.0 || s0 >= kPi;
-    const double ls = std::hypot(pt.r1, pt.z1);
-    const double lphi = pole ? ls : pt.r / std::sin(s0);
-    double spsi = -pt.z1 / ls, cpsi = pt.r1 / ls;
-    if (pole) { spsi = 0.0; cpsi = s0 <= 0.0 ? 1.0 : -1.0; }
-    double d, dr, dz;
-    m_.cantilever.gap(pole ? 0.0 : pt.r, pt.z, zcs, d, dr, dz);
-    const double pc = m_.cantilever.potential.slope(d) * (dr * spsi + dz * cpsi);
-    m_.substrate.gap(pole ? 0.0 : pt.r, pt.z, 0.0, d, dr, dz);
-    const double ps = m_.substrate.potential.slope(d) * (dr * spsi + dz * cpsi);
-    pr.s0.push_back(s0);
-    pr.r.push_back(pole ? 0.0 : pt.r);
-    pr.z.push_back(pt.z);
-    pr.tau_s.push_back(m_.law.tension_s(ls, lphi));
-    pr.tau_phi.push_back(m_.law.tension_phi(ls, lphi));
-    pr.Pi_cantilever.push_back(pc);
-    pr.Pi_substrate.push_back(ps);
-  }
-  return pr;
+  return ::afm::observe::profile(meridian(u), m_);
 }
 
 double FemSolver::control_value(path::ControlKind kind, const Eigen::VectorXd& u) const {

@@ -47,6 +47,7 @@ class FemSolver final : public path::EquilibriumSolver {
   path::SolveSummary solve(const path::Control& c, Eigen::VectorXd& u) override;
   path::Observables observe(const Eigen::VectorXd& u) override;
   path::Profile profile(const Eigen::VectorXd& u) override;
+  ::afm::observe::Meridian meridian(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
   void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(index_zcs()) += dz; }
   bool residual_at(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& R) override {
@@ -85,6 +86,10 @@ class FemSolver final : public path::EquilibriumSolver {
     const Dof& d = map_[static_cast<size_t>(c)][static_cast<size_t>(j)];
     return d.index < 0 ? 0.0 : d.factor * u(d.index);
   }
+  /// The sampled meridian at an interior point (throws where the shape leaves the domain).
+  ::afm::observe::MeridianPoint sample(const Point& pt) const;
+  /// The north (or south) pole of the sampled meridian.
+  ::afm::observe::MeridianPoint pole_sample(bool north, const Eigen::VectorXd& u) const;
   double wall_offset() const; ///< z_cs above the cantilever's lowest point (Wall::apex_offset)
   Eigen::VectorXd row_scales() const;
 

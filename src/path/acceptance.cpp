@@ -13,11 +13,9 @@ bool acceptable(const Observables& o, const model::Model& m, std::string& why) {
           std::to_string(o.min_gap) + " R0)";
     return false;
   }
-  // In the equatorially symmetric half problem south_pole_height is the mirrored pole gap, at
-  // least min_gap under the same potential: the check adds nothing there and costs nothing.
-  if (m.substrate.potential.regularised(o.south_pole_height)) {
-    why = "the film at the substrate thinned into the regularised zone of the potential (south-pole gap " +
-          std::to_string(o.south_pole_height) + " R0)";
+  if (m.substrate.potential.regularised(o.substrate_min_gap)) {
+    why = "the film at the substrate thinned into the regularised zone of the potential (gap " +
+          std::to_string(o.substrate_min_gap) + " R0 at r = " + std::to_string(o.substrate_min_gap_r) + " R0)";
     return false;
   }
   return true;

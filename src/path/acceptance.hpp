@@ -10,9 +10,8 @@
 namespace afm::path {
 
 /// True when o is an acceptable state of m; otherwise false and `why` says which check failed.
-/// The cantilever's film is checked at its smallest gap (Observables::min_gap); the substrate's
-/// at the south pole (Observables::south_pole_height), since the observables carry no smallest
-/// substrate gap: a film thinned off the south pole (a dimple at the substrate) passes.
+/// Each film is checked at its smallest gap (Observables::min_gap, substrate_min_gap: anywhere
+/// on the meridian, so that a film thinned around a dimple is seen at either wall).
 bool acceptable(const Observables& o, const model::Model& m, std::string& why);
 
 } // namespace afm::path

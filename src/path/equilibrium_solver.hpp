@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 #include <Eigen/Dense>
+#include "observe/meridian.hpp"
 #include "path/run_budget.hpp"
 
 namespace afm::path {
@@ -30,7 +31,8 @@ struct Control {
   Eigen::VectorXd origin, direction; ///< Arclength only: predicted point and secant direction
 };
 
-/// Dimensionless observables of one equilibrium (FORMULATION.md section 7).
+/// Dimensionless observables of one equilibrium (FORMULATION.md section 7), computed from the
+/// solver's sampled meridian by observe::observables (src/observe/observables.hpp).
 struct Observables {
   double z_cs = 0, z_pole = 0, pole_gap = 0;
   double force = 0;          ///< on the cantilever, positive when repulsive; eqn (6) traction
@@ -43,6 +45,8 @@ struct Observables {
   double south_pole_curvature = 0, south_pole_height = 0; ///< the same at the substrate
   double contact_radius = 0; ///< radial extent of the repulsive contact zone at the cantilever
   double min_gap = 0, min_gap_r = 0; ///< smallest cantilever gap and where it is
+  /// smallest substrate gap and where it is (off the south pole: a dimple at the substrate)
+  double substrate_min_gap = 0, substrate_min_gap_r = 0;
   bool ring_contact = false; ///< contact is a ring around a dimple (pole lifted off)
 };
 
@@ -89,6 +93,9 @@ class EquilibriumSolver {
   virtual Eigen::VectorXd sphere_guess(const Control& c) const = 0;
   /// Solves in place from the guess in u.
   virtual SolveSummary solve(const Control& c, Eigen::VectorXd& u) = 0;
+  /// The solution u sampled for the observable layer (src/observe/): observe() and profile()
+  /// are observe::observables() and observe::profile() of it.
+  virtual ::afm::observe::Meridian meridian(const Eigen::VectorXd& u) = 0;
   virtual Observables observe(const Eigen::VectorXd& u) = 0;
   virtual Profile profile(const Eigen::VectorXd& u) = 0;
   /// Value of the given control quantity at the solution u.

@@ -5,6 +5,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "observe/observables.hpp"
 #include "shooting/pole_series.hpp"
 #include "shooting/segment_layout.hpp"
 
@@ -431,7 +432,6 @@ ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {
   system_.set_parameters(u(G_P), u(G_ZCS));
   const int N = n_segments();
   const int ns = std::max(2, set_.samples_per_segment);
-  pass.q = Eigen::VectorXd::Zero(N_QUADS);
   std::vector<Eigen::MatrixXd> blocks;
   for (int k = 0; k < N; ++k) {
     const double a = nodes_[static_cast<size_t>(k)], b = nodes_[static_cast<size_t>(k) + 1];
@@ -456,7 +456,7 @@ ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {
                  std::to_string(r.s_fail) + ": " + r.message;
       return pass;
     }
-    pass.q += q;
+    pass.quad.emplace_back(1.0, q);
     pass.s.insert(pass.s.end(), samples.begin(), samples.end());
     blocks.push_back(st);
   }
@@ -464,7 +464,7 @@ ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {
   // so its share is integrand(eps) * eps / 2 (to O(eps^3)).
   Eigen::VectorXd q_eps(N_QUADS);
   if (system_.integrands(nodes_[0], start_state(u, 0, nullptr).data(), q_eps.data()) == 0)
-    pass.q += 0.5 * nodes_[0] * q_eps;
+    pass.quad.emplace_back(0.5 * nodes_[0], q_eps);
   Eigen::Index rows = 0;
   for (const auto& b : blocks) rows += b.rows();
   pass.samples.resize(rows, N_STATES);
@@ -478,142 +478,64 @@ ShootingSolver::Pass ShootingSolver::integrate_all(const Eigen::VectorXd& u) {
     pass.y_end = blocks.back().row(0).transpose();
     const Eigen::VectorXd ys = south_state(u, nullptr);
     if (system_.integrands(nodes_.back(), ys.data(), q_eps.data()) == 0)
-      pass.q += 0.5 * (M_PI - nodes_.back()) * q_eps;
+      pass.quad.emplace_back(0.5 * (M_PI - nodes_.back()), q_eps);
   }
   return pass;
 }
 
-path::Observables ShootingSolver::observe(const Eigen::VectorXd& u) {
-  path::Observables o;
+observe::MeridianPoint ShootingSolver::pole_point(double s0, double z, double lam, double K, double n_z) const {
+  ::afm::observe::MeridianPoint p;
+  p.s0 = s0;
+  p.z = z;
+  p.psi = n_z > 0.0 ? 0.0 : M_PI;
+  p.n_r = 0.0;
+  p.n_z = n_z;
+  p.lam_s = p.lam_phi = lam;
+  p.K_s = p.K_phi = K;
+  p.kappa_s = p.kappa_phi = (1.0 + K) / lam;
+  p.tau_s = p.tau_phi = m_.law.tension_s(lam, lam);
+  p.m_s = m_.bending.moment_s(K, K);
+  p.m_phi = m_.bending.moment_phi(K, K);
+  return p;
+}
+
+// The shooting solution is sampled where its segments are integrated: the states at evenly
+// spaced s0 of each segment, and the integrals as the integrator's own quadratures (adaptive
+// steps along with the states, more accurate than any rule on the samples), one node per
+// segment of weight 1 plus the two polar caps. The volume is the V state of the ODEs.
+observe::Meridian ShootingSolver::meridian(const Eigen::VectorXd& u) {
   const Pass pass = integrate_all(u);
   if (!pass.ok) throw std::runtime_error(pass.why);
-  const double p = u(G_P), zcs = u(G_ZCS);
-  const Eigen::VectorXd& q = pass.q;
-  // per radian -> whole shell: 2 pi, and twice that for the mirrored half shell
-  const double two_pi = 2.0 * M_PI, whole = full_ ? two_pi : 2.0 * two_pi;
-  o.z_cs = zcs;
-  o.z_pole = u(G_ZP);
-  {
-    double d, dr, dz;
-    m_.cantilever.gap(0.0, o.z_pole, zcs, d, dr, dz);
-    o.pole_gap = d;
+  ::afm::observe::Meridian mr;
+  mr.z_cs = u(G_ZCS);
+  mr.overpressure = u(G_P);
+  mr.volume = total_volume(u, pass.y_end, nullptr, nullptr);
+  mr.mirrored = !full_;
+  for (const auto& [w, q] : pass.quad) {
+    ::afm::observe::Densities d;
+    std::copy(q.data(), q.data() + N_QUADS, d.begin());
+    mr.add_node(w, d);
   }
-  o.W_stretch = whole * q(Q_STRETCH);
-  o.W_bend = whole * q(Q_BEND);
-  o.W_int = whole * (q(Q_INT_C) + q(Q_INT_S));
-  o.W_surface = m_.gamma * whole * q(Q_AREA);
-  o.volume = total_volume(u, pass.y_end, nullptr, nullptr);
-  o.W_gas = m_.fluid.compression_energy(o.volume);
-  o.overpressure = p;
-  if (full_) {
-    // eqn (6) over the whole surface for each wall: the push on the cantilever, and (second
-    // way) the push transmitted to the substrate, equal in equilibrium.
-    o.force = two_pi * q(Q_TRAC_C);
-    o.force_equator = -two_pi * q(Q_TRAC_S);
-  } else {
-    // eqn (6) over the closed surface: the lower half is the mirror image, on which the
-    // cantilever's traction equals minus the substrate's traction on the upper half.
-    o.force = two_pi * (q(Q_TRAC_C) - q(Q_TRAC_S));
-    // Vertical balance of the upper half: cut force + pressure on the projected equator disc
-    // = cantilever push + substrate pull on that half; the latter is subtracted twice to give
-    // the cantilever's push on the whole shell.
-    const double re = pass.y_end(R);
-    o.force_equator = two_pi * pass.y_end(NZ) + M_PI * re * re * p - 2.0 * two_pi * q(Q_PULL_S);
+  mr.points.push_back(pole_point(0.0, u(G_ZP), u(G_LAM0), u(G_K0), 1.0));
+  for (Eigen::Index i = 0; i < pass.samples.rows(); ++i) {
+    const Eigen::VectorXd y = pass.samples.row(i).transpose();
+    const double s0 = pass.s[static_cast<size_t>(i)];
+    ::afm::observe::MeridianPoint p;
+    if (meridian_point(m_, s0, y.data(), mr.z_cs, p) != 0)
+      throw std::runtime_error("the shell's closure fails at the sample s0 = " + std::to_string(s0));
+    mr.points.push_back(p);
   }
-  o.pole_curvature = (1.0 + u(G_K0)) / u(G_LAM0);
-  if (full_) {
-    o.south_pole_curvature = (1.0 + u(G_KS)) / u(G_LAMS);
-    o.south_pole_height = u(G_ZS);
-  } else {
-    o.south_pole_curvature = o.pole_curvature;
-    o.south_pole_height = zcs - o.z_pole;
-  }
+  if (full_) mr.points.push_back(pole_point(M_PI, u(G_ZS), u(G_LAMS), u(G_KS), -1.0));
+  else mr.equator_n_z = pass.y_end(NZ);
+  return mr;
+}
 
-  // Contact measures from the samples (upper half).
-  const auto& pot = m_.cantilever.potential;
-  o.min_gap = o.pole_gap;
-  o.min_gap_r = 0.0;
-  o.contact_radius = 0.0;
-  double max_pi = 0.0;
-  std::vector<double> pis(static_cast<size_t>(pass.samples.rows()));
-  for (Eigen::Index i = 0; i < pass.samples.rows(); ++i) {
-    double d, dr, dz;
-    m_.cantilever.gap(pass.samples(i, R), pass.samples(i, Z), zcs, d, dr, dz);
-    if (d < o.min_gap) { o.min_gap = d; o.min_gap_r = pass.samples(i, R); }
-    const double psi = pass.samples(i, PSI);
-    pis[static_cast<size_t>(i)] = pot.slope(d) * (dr * std::sin(psi) + dz * std::cos(psi));
-    max_pi = std::max(max_pi, pis[static_cast<size_t>(i)]);
-  }
-  const double range = pot.kind == model::PotentialKind::AttractiveRepulsive ? pot.dA : o.min_gap;
-  for (Eigen::Index i = 0; i < pass.samples.rows(); ++i) {
-    double d, dr, dz;
-    m_.cantilever.gap(pass.samples(i, R), pass.samples(i, Z), zcs, d, dr, dz);
-    const bool in_contact = pot.kind == model::PotentialKind::AttractiveRepulsive
-                                ? d < pot.dA
-                                : pis[static_cast<size_t>(i)] > 1e-3 * max_pi;
-    if (in_contact) o.contact_radius = std::max(o.contact_radius, pass.samples(i, R));
-  }
-  o.ring_contact = o.min_gap_r > 0.0 && (o.pole_gap - o.min_gap) > range;
-  return o;
+path::Observables ShootingSolver::observe(const Eigen::VectorXd& u) {
+  return ::afm::observe::observables(meridian(u), m_);
 }
 
 path::Profile ShootingSolver::profile(const Eigen::VectorXd& u) {
-  const Pass pass = integrate_all(u);
-  if (!pass.ok) throw std::runtime_error(pass.why);
-  const double zcs = u(G_ZCS);
-  path::Profile upper;
-  auto add = [&](double s0, const double* y) {
-    Closure<double> c;
-    close_state<double>(m_, s0, y, zcs, c);
-    double d, dr, dz;
-    const double sp = std::sin(y[PSI]), cp = std::cos(y[PSI]);
-    m_.cantilever.gap(y[R], y[Z], zcs, d, dr, dz);
-    const double pc = m_.cantilever.potential.slope(d) * (dr * sp + dz * cp);
-    m_.substrate.gap(y[R], y[Z], 0.0, d, dr, dz);
-    const double ps = m_.substrate.potential.slope(d) * (dr * sp + dz * cp);
-    upper.s0.push_back(s0);
-    upper.r.push_back(y[R]);
-    upper.z.push_back(y[Z]);
-    upper.tau_s.push_back(c.tau_s);
-    upper.tau_phi.push_back(c.tau_phi);
-    upper.Pi_cantilever.push_back(pc);
-    upper.Pi_substrate.push_back(ps);
-  };
-  // a pole point itself, outward normal (0, nz)
-  auto add_pole = [&](double s0, double zp, double lam, double nz) {
-    upper.s0.push_back(s0);
-    upper.r.push_back(0.0);
-    upper.z.push_back(zp);
-    const double t0 = m_.law.tension_s(lam, lam);
-    upper.tau_s.push_back(t0);
-    upper.tau_phi.push_back(t0);
-    double d, dr, dz;
-    m_.cantilever.gap(0.0, zp, zcs, d, dr, dz);
-    upper.Pi_cantilever.push_back(m_.cantilever.potential.slope(d) * dz * nz);
-    m_.substrate.gap(0.0, zp, 0.0, d, dr, dz);
-    upper.Pi_substrate.push_back(m_.substrate.potential.slope(d) * dz * nz);
-  };
-  add_pole(0.0, u(G_ZP), u(G_LAM0), 1.0);
-  for (Eigen::Index i = 0; i < pass.samples.rows(); ++i) {
-    Eigen::VectorXd y = pass.samples.row(i).transpose();
-    add(pass.s[static_cast<size_t>(i)], y.data());
-  }
-  if (full_) {
-    add_pole(M_PI, u(G_ZS), u(G_LAMS), -1.0);
-    return upper;
-  }
-  // Mirror to the lower half (s0 -> pi - s0, z -> z_cs - z, walls swap).
-  path::Profile whole = upper;
-  for (size_t i = upper.s0.size() - 1; i-- > 0;) {
-    whole.s0.push_back(M_PI - upper.s0[i]);
-    whole.r.push_back(upper.r[i]);
-    whole.z.push_back(zcs - upper.z[i]);
-    whole.tau_s.push_back(upper.tau_s[i]);
-    whole.tau_phi.push_back(upper.tau_phi[i]);
-    whole.Pi_cantilever.push_back(upper.Pi_substrate[i]);
-    whole.Pi_substrate.push_back(upper.Pi_cantilever[i]);
-  }
-  return whole;
+  return ::afm::observe::profile(meridian(u), m_);
 }
 
 double ShootingSolver::control_value(path::ControlKind kind, const Eigen::VectorXd& u) const {

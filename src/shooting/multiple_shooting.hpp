@@ -53,6 +53,7 @@ class ShootingSolver final : public path::EquilibriumSolver {
   path::SolveSummary solve(const path::Control& c, Eigen::VectorXd& u) override;
   path::Observables observe(const Eigen::VectorXd& u) override;
   path::Profile profile(const Eigen::VectorXd& u) override;
+  ::afm::observe::Meridian meridian(const Eigen::VectorXd& u) override;
   double control_value(path::ControlKind kind, const Eigen::VectorXd& u) const override;
   void shift_cantilever(Eigen::VectorXd& u, double dz) const override { u(G_ZCS) += dz; }
   bool tangent(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& du) const override;
@@ -92,8 +93,19 @@ class ShootingSolver final : public path::EquilibriumSolver {
   /// The residual (and with J the Jacobian: from fresh sensitivities, or else assembled from
   /// the kept propagators with this point's start conditions and end rows).
   int evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh);
-  struct Pass { Eigen::MatrixXd samples; std::vector<double> s; Eigen::VectorXd q, y_end; bool ok; std::string why; };
+  /// One observing pass: the states at the samples, and the quadratures as (weight, value)
+  /// nodes summed in order (the segments' integrals with weight 1, then the polar caps).
+  struct Pass {
+    Eigen::MatrixXd samples;
+    std::vector<double> s;
+    std::vector<std::pair<double, Eigen::VectorXd>> quad;
+    Eigen::VectorXd y_end;
+    bool ok;
+    std::string why;
+  };
   Pass integrate_all(const Eigen::VectorXd& u);
+  /// A pole of the sampled meridian (r = 0) from its series unknowns: height, stretch, strain.
+  ::afm::observe::MeridianPoint pole_point(double s0, double z, double lam, double K, double n_z) const;
 
   const model::Model& m_;
   ShootingSettings set_;

@@ -1,5 +1,8 @@
 #include "shooting/shell_system.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace afm::shooting {
 
 int ShellSystem::rhs_jacobian(double s, const double* y, double* ydot, double* J, double* Jp) const {
@@ -17,22 +20,34 @@ int ShellSystem::rhs_jacobian(double s, const double* y, double* ydot, double* J
   return 0;
 }
 
-int ShellSystem::integrands(double s, const double* y, double* q) const {
+int meridian_point(const model::Model& m, double s0, const double* y, double zcs, observe::MeridianPoint& p) {
   Closure<double> c;
-  if (int st = close_state<double>(m_, s, y, zcs_, c)) return st;
-  const double r = y[R], ls = c.lam_s;
-  const double spsi = std::sin(y[PSI]), cpsi = std::cos(y[PSI]);
-  const double two_H = (1.0 + c.Ks) / ls + spsi / r; // kappa_s + kappa_phi, outward normal
-  const double dA = r * ls;                          // deformed area per ds0 and radian
-  q[Q_STRETCH] = std::sin(s) * m_.law.energy(ls, c.lam_phi);
-  q[Q_BEND] = std::sin(s) * m_.bending.energy(c.Ks, c.Kphi);
-  q[Q_INT_C] = dA * c.w_c;
-  q[Q_INT_S] = dA * c.w_s;
-  q[Q_AREA] = dA;
-  // normal n = (sin psi, cos psi); dw/dn = w_r n_r + w_z n_z
-  q[Q_TRAC_C] = dA * ((c.wc_r * spsi + c.wc_z * cpsi) + two_H * c.w_c) * cpsi;
-  q[Q_TRAC_S] = dA * ((c.ws_r * spsi + c.ws_z * cpsi) + two_H * c.w_s) * cpsi;
-  q[Q_PULL_S] = dA * c.ws_z;
+  if (int st = close_state<double>(m, s0, y, zcs, c)) return st;
+  p.s0 = s0;
+  p.r = y[R];
+  p.z = y[Z];
+  p.psi = y[PSI];
+  p.n_r = std::sin(y[PSI]);
+  p.n_z = std::cos(y[PSI]);
+  p.lam_s = c.lam_s;
+  p.lam_phi = c.lam_phi;
+  p.K_s = c.Ks;
+  p.K_phi = c.Kphi;
+  p.kappa_s = (1.0 + c.Ks) / c.lam_s; // psi' / lambda_s
+  p.kappa_phi = p.n_r / p.r;
+  p.tau_s = c.tau_s;
+  p.tau_phi = c.tau_phi;
+  p.m_s = y[MOM] / std::sin(s0);
+  p.m_phi = m.bending.moment_phi(c.Ks, c.Kphi);
+  return 0;
+}
+
+int ShellSystem::integrands(double s, const double* y, double* q) const {
+  observe::MeridianPoint p;
+  if (int st = meridian_point(m_, s, y, zcs_, p)) return st;
+  observe::Densities d;
+  if (!observe::densities(m_, p, zcs_, d)) return 1;
+  std::copy(d.begin(), d.end(), q);
   return 0;
 }
 

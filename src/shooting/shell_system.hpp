@@ -1,22 +1,17 @@
 #pragma once
 // The shell equations of shell_equations.hpp as a SegmentProblem: what the integrators see.
+#include "observe/meridian.hpp"
 #include "shooting/segment_problem.hpp"
 #include "shooting/shell_equations.hpp"
 
 namespace afm::shooting {
 
-/// Quadratures accumulated along the meridian (per ds0 and per radian; see observables).
-enum QuadIndex {
-  Q_STRETCH = 0, ///< sin s0 W                      -> W_str
-  Q_BEND,        ///< sin s0 W_b                    -> W_b
-  Q_INT_C,       ///< r lambda_s w_c                -> W_int (cantilever)
-  Q_INT_S,       ///< r lambda_s w_s                -> W_int (substrate)
-  Q_AREA,        ///< r lambda_s                    -> area, W_s
-  Q_TRAC_C,      ///< r lambda_s (dw_c/dn + 2H w_c) n_z   eqn (6), cantilever
-  Q_TRAC_S,      ///< r lambda_s (dw_s/dn + 2H w_s) n_z   eqn (6), substrate
-  Q_PULL_S,      ///< r lambda_s dw_s/dz            far-wall pull on this half
-  N_QUADS
-};
+/// Quadratures accumulated along the meridian: the observable layer's integrands, in its order.
+constexpr int N_QUADS = observe::N_DENSITIES;
+
+/// The shell at s0 for the state y (the closure's stretches, strains and tensions); nonzero
+/// where the closure fails there.
+int meridian_point(const model::Model& m, double s0, const double* y, double zcs, observe::MeridianPoint& p);
 
 class ShellSystem final : public SegmentProblem {
  public:
