@@ -13,6 +13,7 @@
 #include "model/dual.hpp"
 
 namespace afm::fem {
+// Inside the solver's members observe() hides the namespace observe: ::afm::observe there.
 namespace {
 
 std::string sci(double x) {

@@ -10,6 +10,7 @@
 #include "shooting/segment_layout.hpp"
 
 namespace afm::shooting {
+// Inside the solver's members observe() hides the namespace observe: ::afm::observe there.
 namespace {
 constexpr double kHalfPi = 1.5707963267948966;
 }
