@@ -18,9 +18,12 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "io/case_file.hpp"
+#include "model/measurement_effects.hpp"
+#include "sim/simulate.hpp"
 #include "problems/cases.hpp"
 #include "problems/cli.hpp"
 #include "problems/run_curve.hpp"
@@ -75,23 +78,80 @@ double energy_inconsistency(const path::ForceCurve& c) {
 
 } // namespace
 
+namespace {
+std::string case_text(const std::string& stem) {
+  std::ifstream in(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// `text` without the lines that start with `key` (the key then takes its default).
+std::string without(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) != 0) out += line + "\n";
+  return out;
+}
+
+sim::SimulatedCurve simulated(const std::string& text, const std::string& name, double max_def, int points) {
+  model::Case c = io::parse_case(text, name);
+  c.run.max_deformation = max_def;
+  c.run.points = points;
+  c.run.integrator = "odeint";
+  sim::SimulatedCurve s = sim::simulate(c);
+  EXPECT_TRUE(s.complete) << name << ": " << s.reason;
+  model::apply_measurement(c.effects.measurement, s.delta_c_m, s.force_N); // as `afmshell curve` reports it
+  return s;
+}
+} // namespace
+
 TEST(EffectsCurve, OffValuesGiveTodaysCurve) {
-  struct Base { const char* stem; double max_def; int points; };
-  for (const Base& b : {Base{"definity_fig7", 150e-9, 15}, Base{"teaching_cubic", 500e-9, 12},
-                        Base{"teaching_pogorelov", 140e-9, 20}}) {
-    SCOPED_TRACE(b.stem);
-    const model::Case base = shortened(b.stem, b.max_def);
-    model::Case off = base;
-    off.effects.prestretch = 1.0;
-    off.effects.drainage_compliance = 0.0;
-    off.effects.yield_stress.reset();
-    off.effects.measurement = {};
-    auto a = traced(base, b.points), c = traced(off, b.points);
-    ASSERT_EQ(a->curve.points.size(), c->curve.points.size());
-    double worst = 0;
-    for (size_t i = 0; i < a->curve.points.size(); ++i)
-      worst = std::max(worst, std::abs(a->curve.points[i].obs.force - c->curve.points[i].obs.force));
-    EXPECT_LE(worst, 1e-12 * max_force(a->curve));
+  // Each case twice through the case file: as today's model (no [effects]; the gas without
+  // polytropic_exponent, so at the default), and with every [effects] key that applies written
+  // at its off value (the gas exponent at its nominal 1.07; cantilever_stiffness is off when
+  // absent, so it is written huge, k_c = 1e30 N/m, which moves Delta by F / k_c ~ 1e-38 m).
+  // The yield keys are off only when absent (the base); the limit m_p -> inf is
+  // PlasticBendingChangesNothingBeforeTheBuckleAndFlattensAfter's (1e-7: the plastic branch is
+  // another arithmetic path, 3e-10 of F_max here at sigma_y = 1e15 Pa). Forces point by point.
+  const std::string measurement_off = "contact = \"frictionless\"\ncontact_offset = \"0 nm\"\n"
+                                      "force_offset = \"0 N\"\nforce_tilt = \"0 N/m\"\nsensitivity_scale = 1\n"
+                                      "cantilever_stiffness = \"1e30 N/m\"\n";
+  struct Pair { std::string stem, base, off; double max_def; int points; };
+  const std::string definity = case_text("definity_fig7");       // gas at 1.07, lipid form
+  const std::string cubic = case_text("teaching_cubic");         // liquid, polymer form
+  const std::string pogorelov = case_text("teaching_pogorelov"); // polymer, through buckling
+  ASSERT_NE(definity.find("polytropic_exponent = 1.07"), std::string::npos);
+  const std::vector<Pair> pairs = {
+      {"definity_fig7", without(definity, "polytropic_exponent"),
+       definity + "\n[effects]\nprestretch = 1\n" + measurement_off, 150e-9, 10},
+      {"teaching_cubic", cubic,
+       cubic + "\n[effects]\nprestretch = 1\ndrainage_compliance = \"0 m^3/Pa\"\n" +
+           measurement_off,
+       500e-9, 10},
+      {"teaching_pogorelov", pogorelov,
+       pogorelov + "\n[effects]\nprestretch = 1\n" + measurement_off, 140e-9, 16},
+  };
+  for (const Pair& p : pairs) {
+    SCOPED_TRACE(p.stem);
+    ASSERT_EQ(p.base.find("[effects]"), std::string::npos);
+    const auto a = simulated(p.base, p.stem + ".toml", p.max_def, p.points);
+    const auto b = simulated(p.off, p.stem + "_off.toml", p.max_def, p.points);
+    ASSERT_GE(a.force_N.size(), 5u);
+    ASSERT_EQ(a.force_N.size(), b.force_N.size());
+    EXPECT_EQ(a.buckling_delta_c_m.has_value(), b.buckling_delta_c_m.has_value());
+    double f_max = 0, d_max = 0, df = 0, dd = 0;
+    for (size_t i = 0; i < a.force_N.size(); ++i) {
+      f_max = std::max(f_max, std::abs(a.force_N[i]));
+      d_max = std::max(d_max, std::abs(a.delta_c_m[i]));
+      df = std::max(df, std::abs(a.force_N[i] - b.force_N[i]));
+      dd = std::max(dd, std::abs(a.delta_c_m[i] - b.delta_c_m[i]));
+    }
+    std::printf("%s: off values move F by %.2e of F_max, Delta by %.2e of its largest\n", p.stem.c_str(), df / f_max,
+                dd / d_max);
+    EXPECT_LE(df, 1e-12 * f_max);
+    EXPECT_LE(dd, 1e-12 * d_max);
   }
 }
 
