@@ -97,7 +97,7 @@ analysis::DeformationData law_data(const model::MeasurementEffects& me, unsigned
 }
 
 analysis::Diagnosis run(const analysis::DeformationData& data, std::vector<std::string> exclude = {},
-                        std::vector<std::string> free = {}) {
+                        std::vector<std::string> free = {}, int threads = 1) {
   model::Case c = testcases::soft_shell();
   c.shell.area_dilatation_modulus = 0.25; // the start is not the truth
   analysis::DiagnoseOptions o;
@@ -105,6 +105,7 @@ analysis::Diagnosis run(const analysis::DeformationData& data, std::vector<std::
   o.exclude = std::move(exclude);
   o.free = std::move(free);
   o.source.simulate = law_17b;
+  o.threads = threads;
   return analysis::diagnose(data, c, o);
 }
 
@@ -208,6 +209,29 @@ TEST(DiagnoseVerdict, WithTheTrueEffectLeftOutItIsNotAConfidentWrongEffect) {
   me.cantilever_stiffness = fmax / 120e-9;
   const analysis::Diagnosis d = run(law_data(me), {"cantilever_compliance"}, {"area_dilatation_modulus"});
   EXPECT_EQ(d.verdict, "unexplained") << d.verdict_reason;
+}
+
+// The leave-one-out verdicts a single run reports are those of runs with --exclude: the
+// candidates' fits do not depend on each other. Refitting them on two threads changes nothing.
+TEST(DiagnoseVerdict, LeaveOneOutOfOneRunIsTheRunWithTheEffectExcluded) {
+  model::MeasurementEffects me;
+  model::Case c = testcases::soft_shell();
+  c.run.max_deformation = 320e-9;
+  const double fmax = *law_17b(c).force_at(300e-9);
+  me.cantilever_stiffness = fmax / 120e-9;
+  const analysis::Diagnosis d = run(law_data(me), {}, {"area_dilatation_modulus"}, 2);
+  ASSERT_EQ(d.verdict, "cantilever_compliance") << d.verdict_reason;
+  const analysis::Diagnosis one = run(law_data(me), {}, {"area_dilatation_modulus"}, 1);
+  ASSERT_EQ(one.ranking.size(), d.ranking.size());
+  for (std::size_t i = 0; i < d.ranking.size(); ++i) {
+    EXPECT_EQ(one.ranking[i].effect, d.ranking[i].effect);
+    EXPECT_EQ(one.ranking[i].delta_aic, d.ranking[i].delta_aic);
+  }
+  ASSERT_GE(d.leave_one_out.size(), 3u);
+  for (const auto& [effect, verdict] : d.leave_one_out) {
+    const analysis::Diagnosis ex = run(law_data(me), {effect}, {"area_dilatation_modulus"});
+    EXPECT_EQ(verdict, ex.verdict) << effect << " left out";
+  }
 }
 
 TEST(DiagnoseVerdict, BadTrustedFractionIsInvalidArgument) {

@@ -3,14 +3,18 @@
 #include "analysis/diagnose.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <gsl/gsl_cdf.h>
 
+#include "analysis/fit_problem.hpp"
 #include "model/effects.hpp"
 #include "model/measurement_effects.hpp"
 #include "sim/case_keys.hpp"
@@ -21,6 +25,8 @@ namespace {
 /// Curves of the physical model, cached by every key value and the run's reach, with the
 /// case's measurement effects applied on top: a measurement parameter costs no new solve. A
 /// curve without an approach branch gets F = 0 before contact (no force before the walls touch).
+/// Safe to call from the candidates' threads: the cache is locked, the solves are not (two
+/// threads asking for the same new curve both solve it, and get the same curve).
 class MeasuredCurves {
 public:
   explicit MeasuredCurves(CurveFn inner) : inner_(std::move(inner)) {}
@@ -32,12 +38,16 @@ public:
     for (const sim::CaseKey& k : sim::case_keys())
       if (sim::key_applies(raw, k.name)) sig.push_back(sim::get_key(raw, k.name));
     std::shared_ptr<const sim::SimulatedCurve> hit;
-    for (const auto& [s, curve] : cache_)
-      if (s == sig) hit = curve;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& [s, curve] : cache_)
+        if (s == sig) hit = curve;
+    }
     if (!hit) {
       hit = std::make_shared<const sim::SimulatedCurve>(inner_(raw));
+      std::lock_guard<std::mutex> lock(mutex_);
       cache_.emplace_back(sig, hit);
-      if (cache_.size() > 12) cache_.erase(cache_.begin());
+      if (cache_.size() > 24) cache_.erase(cache_.begin());
     }
     sim::SimulatedCurve s = *hit;
     if (s.approach_delta_c_m.empty() && !s.delta_c_m.empty()) {
@@ -61,6 +71,7 @@ public:
 
 private:
   CurveFn inner_;
+  std::mutex mutex_;
   std::vector<std::pair<std::vector<double>, std::shared_ptr<const sim::SimulatedCurve>>> cache_;
 };
 
@@ -71,6 +82,10 @@ std::optional<double> model_at(const sim::SimulatedCurve& s, double x) {
   if (x < first) return s.force_at(first);
   return std::nullopt;
 }
+
+/// The wall-time budget of one trial curve of a candidate's fit: this many times the case's own
+/// curve (the probe), and never less than the floor [s].
+constexpr double kCandidateCurveFactor = 10.0, kCandidateCurveFloorSeconds = 20.0;
 
 struct Candidate {
   std::string effect, kind;
@@ -104,9 +119,20 @@ std::vector<Candidate> candidates(const model::Case& c, const DiagnoseOptions& o
     else if (k.effect == "cantilever_compliance") k.start = {{"cantilever_stiffness", 50 * fmax / dmax}};
     else if (k.effect == "force_baseline") k.start = {{"force_offset", 1e-3 * fmax}, {"force_tilt", 1e-3 * fmax / dmax}};
     else if (k.effect == "sensitivity_scale") k.start = {{"sensitivity_scale", 1.0}};
-    else if (k.effect == "gas_leakage") k.start = {{"polytropic_exponent", 0.5}};
-    else if (k.effect == "prestress") k.start = {{"prestretch", 1.01}};
-    else if (k.effect == "drainage") k.start = {{"drainage_compliance", 1e-22}};
+    else if (k.effect == "gas_leakage") {
+      // the exponent free below the case's own: an isobaric gas (0) or a liquid has none to lose
+      const double nominal = sim::key_applies(c, "polytropic_exponent") ? sim::get_key(c, "polytropic_exponent") : 0.0;
+      if (nominal > 0) k.start = {{"polytropic_exponent", 0.5 * nominal}};
+      else k.skip = "no gas to leak: the case's gas is isobaric already (polytropic_exponent = 0) or its core is liquid";
+    }
+    else if (k.effect == "prestress") {
+      // the strain whose Laplace tension T0 = 2 chi e (chi: the 2-d stretch modulus) is a tenth of
+      // the data's force per deformation over 2 pi: a pre-tension that stiffens the start by ~10 %
+      const double chi = detail::natural_scale(c, "area_dilatation_modulus");
+      k.start = {{"prestretch", 1 + std::clamp(0.1 * fmax / dmax / (2 * M_PI) / (2 * chi), 1e-7, 0.01)}};
+    } else if (k.effect == "drainage")
+      // a tenth of the shell's own volume compliance pi R0^4 / chi (docs/effects.md)
+      k.start = {{"drainage_compliance", 0.1 * M_PI * std::pow(c.shell.radius, 4) / detail::natural_scale(c, "area_dilatation_modulus")}};
     else if (k.effect == "plastic_bending") k.start = {{"yield_stress", 5e7}};
     else {
       for (const model::EffectParameter& p : e.parameters) {
@@ -150,6 +176,63 @@ bool plausible(const std::string& key, double v, double dmax, double fmax) {
   return true;
 }
 
+struct Verdict {
+  std::string verdict, reason;
+  int best = -1; ///< index into the ranking of the effect named, or -1
+};
+
+/// The verdict from the ranking (best first) with `left_out` (an effect name, or "") removed
+/// from the library: the first plausible candidate significant at the Bonferroni level 0.01 / m
+/// over the m fitted candidates, named when it brings the residual to the noise floor.
+Verdict decide_verdict(const std::vector<CandidateResult>& ranking, double base_chi2_dof, double base_lack_of_fit_p,
+                       const std::string& left_out = "") {
+  int fitted = 0;
+  for (const CandidateResult& r : ranking) fitted += r.fitted && r.effect != left_out;
+  const double alpha = 0.01 / std::max(fitted, 1);
+  Verdict v;
+  for (std::size_t i = 0; i < ranking.size(); ++i) {
+    const CandidateResult& r = ranking[i];
+    if (r.effect != left_out && (r.status == "converged" || r.status == "not-converged") && r.lrt_p < alpha && r.plausible) {
+      v.best = static_cast<int>(i);
+      break;
+    }
+  }
+  constexpr double kFloor = 1.69;    // chi^2/dof of a residual within 1.3x the noise floor
+  constexpr double kStructure = 0.01; // lack-of-fit p below which a smooth discrepancy is left
+  char buf[360];
+  const CandidateResult* best = v.best >= 0 ? &ranking[v.best] : nullptr;
+  if (!best) {
+    v.best = -1;
+    if (base_chi2_dof <= kFloor && base_lack_of_fit_p >= kStructure) {
+      v.verdict = "none";
+      std::snprintf(buf, sizeof buf, "the base model fits to the noise floor (chi^2/dof = %.2f, no smooth "
+                    "discrepancy left: lack-of-fit p = %.2g) and no candidate improves it significantly (LRT p < %.2g)",
+                    base_chi2_dof, base_lack_of_fit_p, alpha);
+    } else {
+      v.verdict = "unexplained";
+      std::snprintf(buf, sizeof buf, "the base fit leaves chi^2/dof = %.2f (lack-of-fit p = %.2g) and no plausible "
+                    "candidate improves it significantly", base_chi2_dof, base_lack_of_fit_p);
+    }
+  } else if (best->chi2_dof <= kFloor && best->lack_of_fit_p >= kStructure) {
+    v.verdict = best->effect;
+    std::snprintf(buf, sizeof buf, "%s brings chi^2/dof from %.2f to %.2f (LRT p = %.2g, delta AIC = %.1f) and leaves "
+                  "no smooth discrepancy (lack-of-fit p = %.2g)%s",
+                  best->effect.c_str(), base_chi2_dof, best->chi2_dof, best->lrt_p, best->delta_aic, best->lack_of_fit_p,
+                  best->separable ? "" : "; not separable from the base parameters on this curve");
+  } else {
+    v.verdict = "unexplained";
+    if (best->chi2_dof > kFloor)
+      std::snprintf(buf, sizeof buf, "the best candidate (%s) leaves chi^2/dof = %.2f, above 1.69 (1.3x the noise floor)",
+                    best->effect.c_str(), best->chi2_dof);
+    else
+      std::snprintf(buf, sizeof buf, "the best candidate (%s) reaches chi^2/dof = %.2f but leaves a smooth discrepancy "
+                    "(lack-of-fit p = %.2g < %.2g): it does not explain the gap", best->effect.c_str(), best->chi2_dof,
+                    best->lack_of_fit_p, kStructure);
+  }
+  v.reason = buf;
+  return v;
+}
+
 } // namespace
 
 std::vector<std::string> default_free_keys(const model::Case& c) {
@@ -160,7 +243,9 @@ std::vector<std::string> default_free_keys(const model::Case& c) {
 Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const DiagnoseOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   Diagnosis d;
+  std::mutex say_mutex;
   auto say = [&](const std::string& s) {
+    std::lock_guard<std::mutex> lock(say_mutex);
     if (o.progress) o.progress(s);
   };
   const std::vector<std::string> base_keys = o.free.empty() ? default_free_keys(c0) : o.free;
@@ -199,10 +284,13 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
   fo.profile_points = 0;
   fo.source = source;
   double trusted_to = o.trusted_fraction * dmax;
+  double probe_seconds = 0;
   {
     model::Case probe = c;
     probe.run.max_deformation = 1.1 * dmax;
+    const auto tp = std::chrono::steady_clock::now();
     const sim::SimulatedCurve s = (*measured)(probe);
+    probe_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
     if (s.buckling_delta_c_m && *s.buckling_delta_c_m > 0 && *s.buckling_delta_c_m < trusted_to / 0.9) {
       trusted_to = 0.9 * *s.buckling_delta_c_m;
       d.notes.push_back("trusted part ends before the case's first buckle");
@@ -287,7 +375,24 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
       const double s0 = slope(0.0, 0.1 * dmax), s1 = slope(std::max(0.0, x - 0.05 * dmax), x + 0.05 * dmax);
       d.regime = s1 > 1.5 * s0 ? "pressure-dominated" : "Reissner";
     }
-    d.region = "not determined (the shell's state at the onset is not read yet)";
+    // The region that carries the force at the onset (the paper's Fig. 3b), from the predicted
+    // shell nearest to it: the contact zone where the inner overpressure over it carries most
+    // of the force (F ~ P_over pi a^2, the pressure-dominated load path), else the transition
+    // region next to the contact, whose bending and stretching carry it (Reissner, and after
+    // the buckle the ring around the dimple).
+    const path::CurvePoint* at = nullptr;
+    const double L = prediction.model.scales.length;
+    for (const path::CurvePoint& p : prediction.curve.points)
+      if (!at || std::abs(p.delta_c * L - x) < std::abs(at->delta_c * L - x)) at = &p;
+    if (at && at->obs.force > 0) {
+      d.pressure_share = at->obs.overpressure * M_PI * at->obs.contact_radius * at->obs.contact_radius / at->obs.force;
+      d.region = *d.pressure_share > 0.5 ? "contact" : "transition";
+      d.region_detail = (*d.pressure_share > 0.5 ? "the overpressure over the contact zone carries " : "the overpressure "
+                         "over the contact zone carries only ") + std::to_string(int(std::lround(100 * *d.pressure_share))) +
+                        " % of the force" + (at->obs.ring_contact ? "; the contact is a ring around a dimple" : "");
+    } else {
+      d.region = "not determined (no predicted shell in contact near the onset)";
+    }
   } else {
     d.regime = "none";
     d.region = "none";
@@ -303,19 +408,27 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
 
   // 3. which: every candidate over the whole curve.
   const std::vector<Candidate> cands = candidates(d.base.fitted, o, dmax, fmax);
-  int fitted = 0;
-  for (const Candidate& k : cands) {
+  // One candidate's refit and its statistics; independent of every other candidate, so they
+  // run on o.threads threads and the result does not depend on the order.
+  auto run_candidate = [&](const Candidate& k, std::vector<std::string>& notes) {
     CandidateResult r;
     r.effect = k.effect, r.kind = k.kind;
     r.rms_before_N = rms_of(before), r.max_before_N = max_abs(before);
     if (!k.skip.empty()) {
       r.reason = k.skip;
-      d.ranking.push_back(r);
-      continue;
+      return r;
     }
     model::Case ck = d.base.fitted;
+    // A candidate's trial curve that takes many times the case's own has left the region where
+    // the candidate could explain the data (a stiff prestress, a yield that stops the buckle):
+    // it ends on its budget and the fit counts it as a failed step.
+    const double budget = std::max(kCandidateCurveFloorSeconds, kCandidateCurveFactor * probe_seconds);
+    if (ck.run.time_limit <= 0 || ck.run.time_limit > budget) ck.run.time_limit = budget;
     FitOptions fk = fb;
     fk.fit_contact = k.contact;
+    // a candidate whose chi^2 still falls by less than 0.1 over three iterations cannot become
+    // significant (the bar is Lambda ~ 10): its parameter is running to where it has no effect
+    fk.stall_rss = 0.1 * s2;
     try {
       for (const auto& [key, v] : k.start) {
         sim::find_key(key);
@@ -326,25 +439,25 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
       if (k.contact) r.keys.push_back("contact_offset");
     } catch (const std::invalid_argument& e) {
       r.reason = std::string("not available: ") + e.what();
-      d.ranking.push_back(r);
-      continue;
+      return r;
     }
     say("candidate " + k.effect);
+    const auto tc = std::chrono::steady_clock::now();
     FitResult fr;
     try {
       fr = fit(data, ck, fk);
     } catch (const std::invalid_argument& e) {
       r.status = "failed", r.reason = e.what();
-      d.ranking.push_back(r);
-      continue;
+      return r;
     }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
+    r.iterations = fr.iterations, r.curves = fr.curves;
+    say("candidate " + k.effect + ": " + fr.status + ", " + std::to_string(fr.iterations) + " iterations, " +
+        std::to_string(fr.curves) + " curves, " + std::to_string(int(r.seconds)) + " s");
     r.status = fr.status, r.reason = fr.reason;
-    if (fr.stats.n == 0) {
-      d.ranking.push_back(r);
-      continue;
-    }
-    ++fitted;
-    if (fr.stats.n != n) d.notes.push_back(k.effect + ": " + std::to_string(fr.stats.n) + " rows, the base fit " + std::to_string(n));
+    if (fr.stats.n == 0) return r;
+    r.fitted = true;
+    if (fr.stats.n != n) notes.push_back(k.effect + ": " + std::to_string(fr.stats.n) + " rows, the base fit " + std::to_string(n));
     r.delta_aic = fr.stats.aic - d.base.stats.aic;
     r.delta_bic = fr.stats.bic - d.base.stats.bic;
     const int pk = fr.stats.k - d.base.stats.k;
@@ -371,7 +484,24 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
       for (std::size_t b = 0; b < nb; ++b)
         if (std::abs(fr.correlation[j][b]) > 0.95) r.separable = false, r.confounded_with = base_keys[b];
     }
-    d.ranking.push_back(r);
+    return r;
+  };
+  std::vector<CandidateResult> results(cands.size());
+  std::vector<std::vector<std::string>> cand_notes(cands.size());
+  {
+    const int nt = std::max(1, std::min<int>(o.threads > 0 ? o.threads : 1, static_cast<int>(cands.size())));
+    std::atomic<std::size_t> next{0};
+    auto worker = [&]() {
+      for (std::size_t i; (i = next++) < cands.size();) results[i] = run_candidate(cands[i], cand_notes[i]);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+  }
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    d.ranking.push_back(std::move(results[i]));
+    d.notes.insert(d.notes.end(), cand_notes[i].begin(), cand_notes[i].end());
   }
   std::stable_sort(d.ranking.begin(), d.ranking.end(), [](const CandidateResult& a, const CandidateResult& b) {
     const bool ua = a.status == "converged" || a.status == "not-converged";
@@ -380,45 +510,15 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     return ua && a.delta_aic < b.delta_aic;
   });
 
-  // 4. verdict
-  const double alpha = 0.01 / std::max(fitted, 1);
-  const CandidateResult* best = nullptr;
+  // 4. verdict, and what it would be with each fitted candidate left out of the library (the
+  // candidates' fits do not depend on each other, so this is the verdict of --exclude EFFECT).
+  const Verdict v = decide_verdict(d.ranking, d.base_chi2_dof, d.base_lack_of_fit_p);
+  d.verdict = v.verdict, d.verdict_reason = v.reason;
+  const CandidateResult* best = v.best >= 0 ? &d.ranking[v.best] : nullptr;
+  const double alpha = 0.01 / std::max<long>(1, std::count_if(d.ranking.begin(), d.ranking.end(),
+                                                              [](const CandidateResult& r) { return r.fitted; }));
   for (const CandidateResult& r : d.ranking)
-    if ((r.status == "converged" || r.status == "not-converged") && r.lrt_p < alpha && r.plausible) {
-      best = &r;
-      break;
-    }
-  constexpr double kFloor = 1.69;    // chi^2/dof of a residual within 1.3x the noise floor
-  constexpr double kStructure = 0.01; // lack-of-fit p below which a smooth discrepancy is left
-  char buf[360];
-  if (!best) {
-    if (d.base_chi2_dof <= kFloor && d.base_lack_of_fit_p >= kStructure) {
-      d.verdict = "none";
-      std::snprintf(buf, sizeof buf, "the base model fits to the noise floor (chi^2/dof = %.2f, no smooth "
-                    "discrepancy left: lack-of-fit p = %.2g) and no candidate improves it significantly (LRT p < %.2g)",
-                    d.base_chi2_dof, d.base_lack_of_fit_p, alpha);
-    } else {
-      d.verdict = "unexplained";
-      std::snprintf(buf, sizeof buf, "the base fit leaves chi^2/dof = %.2f (lack-of-fit p = %.2g) and no plausible "
-                    "candidate improves it significantly", d.base_chi2_dof, d.base_lack_of_fit_p);
-    }
-  } else if (best->chi2_dof <= kFloor && best->lack_of_fit_p >= kStructure) {
-    d.verdict = best->effect;
-    std::snprintf(buf, sizeof buf, "%s brings chi^2/dof from %.2f to %.2f (LRT p = %.2g, delta AIC = %.1f) and leaves "
-                  "no smooth discrepancy (lack-of-fit p = %.2g)%s",
-                  best->effect.c_str(), d.base_chi2_dof, best->chi2_dof, best->lrt_p, best->delta_aic, best->lack_of_fit_p,
-                  best->separable ? "" : "; not separable from the base parameters on this curve");
-  } else {
-    d.verdict = "unexplained";
-    if (best->chi2_dof > kFloor)
-      std::snprintf(buf, sizeof buf, "the best candidate (%s) leaves chi^2/dof = %.2f, above 1.69 (1.3x the noise floor)",
-                    best->effect.c_str(), best->chi2_dof);
-    else
-      std::snprintf(buf, sizeof buf, "the best candidate (%s) reaches chi^2/dof = %.2f but leaves a smooth discrepancy "
-                    "(lack-of-fit p = %.2g < %.2g): it does not explain the gap", best->effect.c_str(), best->chi2_dof,
-                    best->lack_of_fit_p, kStructure);
-  }
-  d.verdict_reason = buf;
+    if (r.fitted) d.leave_one_out.emplace_back(r.effect, decide_verdict(d.ranking, d.base_chi2_dof, d.base_lack_of_fit_p, r.effect).verdict);
   // candidates that fit equally well as the top one
   if (best)
     for (CandidateResult& r : d.ranking)

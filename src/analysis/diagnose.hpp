@@ -15,6 +15,7 @@
 //   verdict       "none" | an effect name | "unexplained" (rules in docs/diagnosis.md).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 #include <nlohmann/json.hpp>
 
@@ -65,6 +66,7 @@ struct DiagnoseOptions {
   bool physical = true;                 ///< physical and core candidates (need new solves)
   int curve_points = 40;
   int max_iterations = 30;
+  int threads = 1;                      ///< candidates refitted at once (each is independent)
   CurveSource source;                   ///< the physics (sim::simulate by default); tests inject
   std::function<void(const std::string&)> progress;
 };
@@ -80,6 +82,9 @@ struct CandidateResult {
   double rms_before_N = 0, rms_after_N = 0, max_before_N = 0, max_after_N = 0;
   double chi2_dof = 0;
   double lack_of_fit_p = 1;             ///< structure left in its residual (lack_of_fit)
+  bool fitted = false;                  ///< a fit came back (its statistics are set)
+  int iterations = 0, curves = 0;       ///< of its fit (curves: solves asked for, cached or not)
+  double seconds = 0;                   ///< wall time of its fit
   bool separable = true, plausible = true;
   std::string confounded_with;          ///< a base key or another candidate
   std::vector<std::optional<double>> model; ///< at every data row
@@ -95,11 +100,15 @@ struct Diagnosis {
   double base_lack_of_fit_p = 1;        ///< structure left in the base fit's residual
   ChangePoint change;
   std::array<double, 2> gap_range_m{};
-  std::string regime, region;
+  std::string regime, region;           ///< region: contact | transition (Fig. 3b), at the onset
+  std::string region_detail;
+  std::optional<double> pressure_share; ///< P_over pi a^2 / F of the predicted shell at the onset
   FitResult trusted, base;              ///< base fit on the trusted part; base over the whole curve
   std::vector<CandidateResult> ranking; ///< best first; skipped last
   std::vector<std::string> notes;
   std::vector<std::string> absorbed_by_base; ///< fitted candidates not separable from the base keys
+  /// (effect, the verdict with it left out of the library): leave-one-out from this run's fits
+  std::vector<std::pair<std::string, std::string>> leave_one_out;
   double seconds = 0;
 };
 

@@ -41,7 +41,9 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
               {"change_point_threshold", finite(d.change.threshold)},
               {"range_m", {d.gap_range_m[0], d.gap_range_m[1]}},
               {"regime", d.regime},
-              {"region", d.region}};
+              {"region", d.region},
+              {"region_detail", d.region_detail},
+              {"pressure_share", d.pressure_share ? finite(*d.pressure_share) : nlohmann::json(nullptr)}};
   nlohmann::json ranking = nlohmann::json::array();
   for (const CandidateResult& r : d.ranking) {
     nlohmann::json e{{"effect", r.effect}, {"kind", r.kind}, {"status", r.status}, {"reason", r.reason},
@@ -61,6 +63,9 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
       e["separable"] = r.separable;
       e["plausible"] = r.plausible;
       if (!r.confounded_with.empty()) e["confounded_with"] = r.confounded_with;
+      e["iterations"] = r.iterations;
+      e["curves"] = r.curves;
+      e["seconds"] = finite(r.seconds);
     }
     ranking.push_back(e);
   }
@@ -69,6 +74,9 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
   j["base_fit"] = fit_json(d.base);
   j["notes"] = d.notes;
   j["absorbed_by_base"] = d.absorbed_by_base;
+  nlohmann::json loo = nlohmann::json::object();
+  for (const auto& [effect, verdict] : d.leave_one_out) loo[effect] = verdict;
+  j["leave_one_out"] = loo;
   j["seconds"] = finite(d.seconds);
   return j;
 }
@@ -76,6 +84,8 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
 std::string diagnosis_markdown(const Diagnosis& d) {
   std::ostringstream s;
   s << "# Gap diagnosis\n\n**Verdict: " << d.verdict << "**. " << d.verdict_reason << ".\n\n";
+  for (const auto& [effect, verdict] : d.leave_one_out)
+    if (effect == d.verdict) s << "Were " << effect << " left out of the library, the verdict would be **" << verdict << "**.\n\n";
   if (!d.absorbed_by_base.empty()) {
     s << "This verdict does not exclude:";
     for (const std::string& e : d.absorbed_by_base) s << " " << e;
@@ -95,7 +105,7 @@ std::string diagnosis_markdown(const Diagnosis& d) {
     << ", lack-of-fit p = " << g(d.base_lack_of_fit_p, "%.2g") << " (a cubic fitted to the residual; small: a smooth discrepancy is left).\n\n";
   if (d.change.found)
     s << "Where: the trusted fit's prediction departs from the data at Delta_C = " << g(d.change.onset * 1e9, "%.1f") << " nm ("
-      << g(d.change.lo * 1e9, "%.1f") << " - " << g(d.change.hi * 1e9, "%.1f") << " nm), regime: " << d.regime << ".\n\n";
+      << g(d.change.lo * 1e9, "%.1f") << " - " << g(d.change.hi * 1e9, "%.1f") << " nm), regime: " << d.regime << "; region: " << d.region << (d.region_detail.empty() ? "" : " (" + d.region_detail + ")") << ".\n\n";
   else
     s << "Where: no significant change point in the trusted fit's residual (Delta chi^2 = " << g(d.change.delta_chi2, "%.1f")
       << " below " << g(d.change.threshold, "%.1f") << ").\n\n";

@@ -193,7 +193,7 @@ FitResult fit(const DeformationData& data, const model::Case& c, const FitOption
   const detail::LmOutcome lm = detail::levenberg_marquardt(problem, x0, o.max_iterations, [&](int it, double rms) {
     iteration = it;
     best_rms = rms;
-  });
+  }, o.stall_rss);
   r.status = lm.status;
   r.reason = lm.reason;
   r.iterations = lm.iterations;

@@ -50,13 +50,14 @@ DerivativeFn finite_difference_derivatives(CurveFn simulate, double step = 1e-4,
 /// their derivatives are taken as 0, the value at Delta_C = 0.
 CurveSource implicit_derivative_source(const std::vector<std::string>& keys);
 
-/// How a free key is held internally.
-enum class Transform { Log, NegativeLog, Linear };
+/// How a free key is held internally: x = ln(v / scale), ln(-v / scale), ln((v - 1) / scale)
+/// (a key that is at least 1, e.g. prestretch: its strain v - 1 in its logarithm), v / scale.
+enum class Transform { Log, NegativeLog, LogAboveOne, Linear };
 
 struct FreeParameter {
   std::string key;      ///< canonical case-file name, or "contact_offset_m"
   Transform transform = Transform::Linear;
-  double scale = 1;     ///< |start| (Log, NegativeLog) or the step scale (Linear) [SI]
+  double scale = 1;     ///< |start| (Log, NegativeLog), start - 1 (LogAboveOne) or the step scale (Linear)
 };
 
 /// The key's internal form for a fit of `c` (started at c's value). Throws std::invalid_argument
@@ -90,6 +91,9 @@ struct FitOptions {
   int curve_points = 0;           ///< points of each simulated curve (0: the case's [run] points)
   int profile_points = 4;         ///< along the weakest direction, at +-1, +-2 ... sigma (0: none)
   double spring_constant_uncertainty = 0.15; ///< relative, for the calibration's effect
+  /// [N^2] > 0: converged once three LM iterations lower sum r^2 by less than this (the
+  /// diagnosis passes 0.1 sigma^2); 0: the relative tests alone (docs/fitting.md)
+  double stall_rss = 0;
   CurveSource source;
   /// After every curve: curves so far, LM iterations so far, the best rms [N] so far.
   std::function<void(int curves, int iteration, double rms_N)> progress;

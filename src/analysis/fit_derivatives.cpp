@@ -22,10 +22,12 @@ std::optional<std::vector<double>> forces(const sim::SimulatedCurve& s, const st
   return F;
 }
 
-/// The key's value stepped by `sign` x step: in its logarithm where its sign is fixed.
+/// The key's value stepped by `sign` x step: in its logarithm where its sign is fixed, in the
+/// logarithm of value - 1 for a key that is at least 1.
 double stepped(const model::Case& c, const std::string& key, double v, double step, int sign) {
   const sim::Sign rule = sim::find_key(key).sign;
   if (rule == sim::Sign::Positive || rule == sim::Sign::Negative) return v * std::exp(sign * step);
+  if (rule == sim::Sign::AtLeastOne && v > 1) return 1 + (v - 1) * std::exp(sign * step);
   return v + sign * step * std::max(std::abs(v), detail::natural_scale(c, key));
 }
 

@@ -132,7 +132,7 @@ std::vector<double> internal_stderr(const std::vector<std::vector<double>>& J, c
 }
 
 LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int max_iterations,
-                              const std::function<void(int, double)>& on_iteration) {
+                              const std::function<void(int, double)>& on_iteration, double stall_rss) {
   gsl_errors_as_status();
   const std::size_t n = problem.rows(), p = problem.size();
   double fscale = 0;
@@ -236,6 +236,9 @@ LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int m
     if (it >= 3 && recent_gain[0] + recent_gain[1] + recent_gain[2] <= 1e-6 * new_cost)
       return finish("converged", "chi^2 gained less than 1e-6 relative over three iterations (a parameter runs to "
                                  "where it has no effect)");
+    if (it >= 3 && stall_rss > 0 && recent_gain[0] + recent_gain[1] + recent_gain[2] <= stall_rss)
+      return finish("converged", "chi^2 gained less than the caller's bar over three iterations (a gain below what "
+                                 "the noise lets any test see)");
     cost = new_cost;
   }
   return finish("not-converged", "max_iterations (" + std::to_string(max_iterations) + ") reached");

@@ -19,9 +19,11 @@ struct LmOutcome {
 };
 
 /// Minimises sum (F_model - F)^2 from x0 (docs/fitting.md: LM settings, convergence tests).
-/// `on_iteration(iteration, rms_N)` after every accepted step.
+/// `on_iteration(iteration, rms_N)` after every accepted step. `stall_rss` [N^2], when > 0:
+/// converged once three iterations together lower sum r^2 by less than it (a caller that knows
+/// the noise sigma passes a fraction of sigma^2: a gain no test could tell from noise).
 LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int max_iterations,
-                              const std::function<void(int, double)>& on_iteration = {});
+                              const std::function<void(int, double)>& on_iteration = {}, double stall_rss = 0);
 
 /// The standard errors of x: sqrt of the diagonal of s^2 (J^T J)^-1 with s^2 = sum r^2 / (n - p),
 /// r and J in any common force unit; empty when J^T J is singular (condition beyond 1e14).

@@ -41,6 +41,12 @@ FreeParameter free_parameter(const model::Case& c, const std::string& key) {
       throw std::invalid_argument("--free " + key + ": the start value is 0, and the fit works in its logarithm");
     p.transform = k.sign == sim::Sign::Positive ? Transform::Log : Transform::NegativeLog;
     p.scale = std::abs(v);
+  } else if (k.sign == sim::Sign::AtLeastOne) {
+    if (!(v > 1) || !std::isfinite(v))
+      throw std::invalid_argument("--free " + key + ": the start value is " + std::to_string(v) +
+                                  "; allowed: > 1 (the fit works in ln(value - 1))");
+    p.transform = Transform::LogAboveOne;
+    p.scale = v - 1;
   } else {
     p.transform = Transform::Linear;
     p.scale = v != 0 ? std::abs(v) : detail::natural_scale(c, name);
@@ -52,6 +58,7 @@ double to_internal(const FreeParameter& p, double value) {
   switch (p.transform) {
   case Transform::Log: return std::log(value / p.scale);
   case Transform::NegativeLog: return std::log(-value / p.scale);
+  case Transform::LogAboveOne: return std::log((value - 1) / p.scale);
   case Transform::Linear: break;
   }
   return value / p.scale;
@@ -61,12 +68,14 @@ double to_value(const FreeParameter& p, double x) {
   switch (p.transform) {
   case Transform::Log: return p.scale * std::exp(x);
   case Transform::NegativeLog: return -p.scale * std::exp(x);
+  case Transform::LogAboveOne: return 1 + p.scale * std::exp(x);
   case Transform::Linear: break;
   }
   return p.scale * x;
 }
 
 double value_per_internal(const FreeParameter& p, double x) {
+  if (p.transform == Transform::LogAboveOne) return p.scale * std::exp(x);
   return p.transform == Transform::Linear ? p.scale : to_value(p, x);
 }
 

@@ -15,6 +15,7 @@
 #include "app/run_folder.hpp"
 #include "app/run_overrides.hpp"
 #include "app/run_plot.hpp"
+#include "app/usable_cpus.hpp"
 #include "io/case_file.hpp"
 #include "io/results_writer.hpp"
 #include "io/units.hpp"
@@ -30,7 +31,7 @@ struct DiagnoseCli {
   std::string data, case_path, out, noise;
   std::vector<std::string> free, exclude;
   double trusted = 0.3;
-  int points = 40, max_iterations = 30;
+  int points = 40, max_iterations = 30, threads = 0;
   bool plot = true, quiet = false, measurement_only = false;
   RunOverrides run;
   std::shared_ptr<DataCli> data_options = std::make_shared<DataCli>();
@@ -53,6 +54,7 @@ int run_diagnose(const DiagnoseCli& o) {
   d.physical = !o.measurement_only;
   d.curve_points = o.points;
   d.max_iterations = o.max_iterations;
+  d.threads = o.threads > 0 ? o.threads : usable_cpus();
   if (!o.quiet) d.progress = [](const std::string& s) { std::fprintf(stderr, "  %s\n", s.c_str()); };
   RunFolder folder(o.out, {"diagnosis.json", "diagnosis.md", "diagnosis.csv", "diagnosis.png"});
   if (!o.quiet)
@@ -98,6 +100,8 @@ void add_diagnose_command(CLI::App& app) {
   sub->add_option("--out,-o", o->out, "output directory")->required();
   sub->add_option("--points", o->points, "points of each simulated curve (default 40)");
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations per fit (default 30)");
+  sub->add_option("--threads,-j", o->threads, "candidates refitted at once (default 0: the CPUs this process may use)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--solver", o->run.solver, "override [run] solver: shooting | fem");
   sub->add_option("--integrator", o->run.integrator, "override [run] integrator: cvodes | odeint");
   add_data_options(sub, o->data_options);

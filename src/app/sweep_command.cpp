@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "app/commands.hpp"
+#include "app/usable_cpus.hpp"
 #include "app/run_overrides.hpp"
 #include "app/sweep_mpi.hpp"
 #include "io/case_file.hpp"
@@ -56,14 +57,6 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
     throw std::invalid_argument(where + ": expected i/n with 0 <= i < n (shard i of n computes the points with "
                                         "index % n == i)");
   return {i, n};
-}
-
-/// The CPUs this process may run on: its affinity mask (mpirun binds each rank to one core by
-/// default, Slurm to the task's CPUs), else the hardware threads.
-int usable_cpus() {
-  cpu_set_t set;
-  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 /// The case file's text and every override: what makes two runs' base cases the same.
