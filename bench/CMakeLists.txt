@@ -14,3 +14,8 @@ target_compile_definitions(bench_membrane_laws PRIVATE AFM_SOURCE_DIR="${CMAKE_S
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE afm_core)
 target_compile_definitions(bench_fit PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The CVODES integrator's Newton work on one case, and its curve for before/after comparisons.
+add_executable(bench_cvodes bench_cvodes.cpp)
+target_link_libraries(bench_cvodes PRIVATE afm_core)
+target_compile_definitions(bench_cvodes PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -31,6 +31,13 @@ struct IntegratorSettings {
   /// 3e-5 (BDF: 9e-5) for 7 % more time than 0.1.
   double sensitivity_nonlin_coef = 0.03;
   int max_order = 0;
+  /// CVODES, Adams Jacobian passes: the sensitivities integrated in the state vector (one CVODES
+  /// vector of n (1 + n + n_params) components, the error and convergence tests on the largest
+  /// block's norm, as CVODES's own simultaneous corrector with sensitivity error control) instead
+  /// of CVODES's forward-sensitivity module: 14-17 % less CPU per curve, curves the same to 2e-8
+  /// of F_max (docs/benchmarks.md, issue 9 third round). Off until test_newton_reuse's tangent
+  /// check, which holds only when the last solve happens to refresh its Jacobian, is settled.
+  bool augmented_sensitivities = false;
   /// Tolerances of the residual passes relative to rtol / atol.
   double state_tolerance_ratio = 1.0;
 };
