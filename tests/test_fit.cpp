@@ -375,6 +375,19 @@ TEST(FitParameters, LogTransformsKeepTheSignAndPropagateErrors) {
   EXPECT_EQ(nu.transform, analysis::Transform::Linear);
   const auto g = analysis::free_parameter(c, "surface_tension"); // 0: the shell's chi as its scale
   EXPECT_DOUBLE_EQ(g.scale, 0.2);
+  // a key that is at least 1 is held as ln(value - 1): no step takes it below 1, and a strain
+  // of 1e-5 steps by its own size, not by 1e-4 of the stretch
+  c.effects.prestretch = 1 + 1e-5;
+  const auto pre = analysis::free_parameter(c, "prestretch");
+  EXPECT_EQ(pre.transform, analysis::Transform::LogAboveOne);
+  EXPECT_DOUBLE_EQ(analysis::to_internal(pre, 1 + 1e-5), 0.0);
+  EXPECT_GE(analysis::to_value(pre, -60.0), 1.0);
+  EXPECT_NEAR(analysis::to_value(pre, std::log(3.0)) - 1, 3e-5, 1e-15); // 1 + 1e-5 is not exact in binary
+  EXPECT_NEAR(analysis::value_per_internal(pre, 0.3), pre.scale * std::exp(0.3), 1e-20);
+  EXPECT_NEAR(analysis::value_per_internal(pre, 0.3), (analysis::to_value(pre, 0.3 + 1e-4) - analysis::to_value(pre, 0.3 - 1e-4)) / 2e-4,
+              1e-6 * pre.scale);
+  c.effects.prestretch = 1.0;
+  EXPECT_THROW(analysis::free_parameter(c, "prestretch"), std::invalid_argument); // ln(0)
   // d value / dx against a central difference, for the delta-method standard error
   for (const auto& p : {kb, A, nu}) {
     const double x = 0.3, h = 1e-6;
