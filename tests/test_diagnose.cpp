@@ -114,6 +114,9 @@ TEST(DiagnoseVerdict, ControlIsNone) {
   ASSERT_EQ(d.status, "ok") << d.reason;
   EXPECT_EQ(d.verdict, "none") << d.verdict_reason;
   EXPECT_NEAR(d.base_chi2_dof, 1.0, 0.4);
+  // both moduli free on the trusted part, where eqn (17b)'s cubic term is weak: the band of the
+  // prediction keeps the control from showing a gap (without the band this seed shows one)
+  EXPECT_FALSE(d.change.found) << d.change.onset << " " << d.change.delta_chi2;
 }
 
 // The noise floor of 9c158f1 came from the 15 rows before contact alone and fell 35 % short on
@@ -183,7 +186,12 @@ TEST(DiagnoseVerdict, CantileverComplianceIsNamedAndRecovered) {
   EXPECT_NEAR(top.parameters["cantilever_stiffness"]["value"].get<double>(), *me.cantilever_stiffness,
               0.2 * *me.cantilever_stiffness);
   EXPECT_LT(top.rms_after_N, 1.3 * d.noise_N);
-  EXPECT_GT(top.rms_before_N, 1.3 * d.noise_N);
+  // The gap range starts at the onset read against the prediction's own uncertainty band
+  // (137 nm here): there the base fit leaves 1.25 sigma rms and a 3.3 sigma largest residual,
+  // the corrected fit 0.77 sigma.
+  EXPECT_GT(top.rms_before_N, 1.5 * top.rms_after_N);
+  EXPECT_GT(top.max_before_N, 3.0 * d.noise_N);
+  EXPECT_TRUE(d.change.found);
   const analysis::Diagnosis both = run(law_data(me));
   EXPECT_EQ(both.verdict, "none") << both.verdict_reason;
   // ... and says so: the compliance is among what "none" does not exclude

@@ -354,14 +354,42 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
   d.base_chi2_dof = d.base.stats.rss / s2 / std::max(1, n - d.base.stats.k);
 
   // the change point of the trusted fit's prediction residual
-  std::vector<double> xs, zs;
-  std::vector<std::size_t> rows;
+  std::vector<double> xs, rs;
   for (std::size_t i = 0; i < data.delta_c.size(); ++i) {
     if (data.delta_c[i] < 0 || prediction.delta_c_m.empty()) continue;
     const auto f = model_at(prediction, data.delta_c[i]);
     if (!f) continue;
-    xs.push_back(data.delta_c[i]), zs.push_back((data.force[i] - *f) / d.noise_N), rows.push_back(i);
+    xs.push_back(data.delta_c[i]), rs.push_back(data.force[i] - *f);
   }
+  // The prediction's own uncertainty: the trusted fit's covariance carried to each row by the
+  // curve's derivatives, var_i = g_i^T C g_i, and z_i = r_i / sqrt(sigma^2 + var_i). Keys that
+  // the trusted part cannot fix (both lipid moduli on a Reissner-only start, where only their
+  // product counts) widen the band instead of opening a gap that is not there.
+  std::vector<double> pred_var(xs.size(), 0.0);
+  if (!xs.empty()) {
+    const std::size_t nb = base_keys.size();
+    bool known = d.trusted.values.size() >= nb && d.trusted.correlation.size() >= nb;
+    for (std::size_t j = 0; known && j < nb; ++j) known = d.trusted.values[j].stderr_.has_value();
+    std::vector<std::vector<double>> g;
+    std::string why;
+    if (known) {
+      say("the prediction's uncertainty (" + std::to_string(nb) + " curves)");
+      known = finite_difference_derivatives(source.simulate, 1e-3)(pred, d.trusted.free, prediction, xs, g, why);
+    }
+    if (!known) {
+      d.notes.push_back("the trusted part does not fix the base keys (" + (why.empty() ? "singular covariance" : why) +
+                        "): no onset is read from its prediction");
+      pred_var.assign(xs.size(), std::numeric_limits<double>::infinity());
+    } else {
+      for (std::size_t i = 0; i < xs.size(); ++i)
+        for (std::size_t a = 0; a < nb; ++a)
+          for (std::size_t b = 0; b < nb; ++b)
+            pred_var[i] += g[a][i] * g[b][i] * *d.trusted.values[a].stderr_ * *d.trusted.values[b].stderr_ *
+                           d.trusted.correlation[a][b];
+    }
+  }
+  std::vector<double> zs(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) zs[i] = rs[i] / std::sqrt(s2 + std::max(0.0, pred_var[i]));
   d.change = hinge_change_point(xs, zs);
   d.gap_range_m = d.change.found ? std::array<double, 2>{d.change.onset, dmax} : std::array<double, 2>{0.0, dmax};
   if (d.change.found && !prediction.delta_c_m.empty()) {
