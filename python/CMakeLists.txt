@@ -19,7 +19,8 @@ set(AFM_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/afmshell)
 pybind11_add_module(_afmshell MODULE
   module.cpp case_bindings.cpp run_bindings.cpp sweep_bindings.cpp
   ${CMAKE_SOURCE_DIR}/src/app/run_overrides.cpp  # the command line's [run] override rules
-  ${CMAKE_SOURCE_DIR}/src/app/data_options.cpp)  # and its DATA options (--spring-constant, ...)
+  ${CMAKE_SOURCE_DIR}/src/app/data_options.cpp  # and its DATA options (--spring-constant, ...)
+  ${CMAKE_SOURCE_DIR}/src/app/usable_cpus.cpp)  # the default of --threads
 target_link_libraries(_afmshell PRIVATE afm_core CLI11::CLI11)
 target_compile_options(_afmshell PRIVATE -Wall -Wextra)
 set_target_properties(_afmshell PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${AFM_PYTHON_PACKAGE})

@@ -9,6 +9,7 @@
 
 #include "analysis/deformation_data.hpp"
 #include "analysis/diagnose.hpp"
+#include "app/usable_cpus.hpp"
 #include "analysis/estimate.hpp"
 #include "analysis/fit.hpp"
 #include "app/data_options.hpp"
@@ -298,7 +299,8 @@ std::vector<std::string> key_list_of(const py::object& v) {
 
 py::dict diagnose(const py::object& data, const model::Case& c0, const py::object& free, const py::object& noise,
                   double trusted, const py::object& exclude, bool measurement_only, int points, int max_iterations,
-                  const py::object& solver, const py::object& integrator, const py::kwargs& kw) {
+                  const py::object& solver, const py::object& integrator, const py::object& threads,
+                  const py::kwargs& kw) {
   model::Case c = c0;
   app::apply_overrides(c, overrides(py::none(), solver, integrator, py::none()));
   const analysis::DeformationData d = deformation_data(data, c, kw);
@@ -310,6 +312,12 @@ py::dict diagnose(const py::object& data, const model::Case& c0, const py::objec
   o.physical = !measurement_only;
   o.curve_points = points;
   o.max_iterations = max_iterations;
+  o.threads = app::usable_cpus();
+  if (!threads.is_none()) {
+    const int t = threads.cast<int>();
+    if (t < 1 || t > 1024) throw std::invalid_argument("--threads " + std::to_string(t) + ": must be in 1..1024");
+    o.threads = t;
+  }
   analysis::Diagnosis r;
   {
     py::gil_scoped_release unlocked;
@@ -350,8 +358,9 @@ void bind_runs(py::module_& m) {
   m.def("diagnose", &diagnose, py::arg("data"), py::arg("case"), py::arg("free") = py::none(),
         py::arg("noise") = py::none(), py::arg("trusted") = 0.3, py::arg("exclude") = py::none(),
         py::arg("measurement_only") = false, py::arg("points") = 40, py::arg("max_iterations") = 30,
-        py::arg("solver") = py::none(), py::arg("integrator") = py::none(),
-        "Where and why the simulation departs from the data (`afmshell diagnose`): diagnosis.json's record.");
+        py::arg("solver") = py::none(), py::arg("integrator") = py::none(), py::arg("threads") = py::none(),
+        "Where and why the simulation departs from the data (`afmshell diagnose`): diagnosis.json's record; "
+        "threads= candidates refitted at once (default: the CPUs the process may use).");
 }
 
 } // namespace afm::python
