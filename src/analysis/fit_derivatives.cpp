@@ -22,12 +22,15 @@ std::optional<std::vector<double>> forces(const sim::SimulatedCurve& s, const st
   return F;
 }
 
-/// The key's value stepped by `sign` x step: in its logarithm where its sign is fixed, in the
-/// logarithm of value - 1 for a key that is at least 1.
+/// The key's value stepped by `sign` x step: in its logarithm where its sign is fixed or it must
+/// stay >= 0 (and is > 0 here), in the logarithm of value - 1 for a key that is at least 1.
 double stepped(const model::Case& c, const std::string& key, double v, double step, int sign) {
   const sim::Sign rule = sim::find_key(key).sign;
   if (rule == sim::Sign::Positive || rule == sim::Sign::Negative) return v * std::exp(sign * step);
   if (rule == sim::Sign::AtLeastOne && v > 1) return 1 + (v - 1) * std::exp(sign * step);
+  // a key that must stay >= 0 steps by its own size (a drainage compliance of 1e-21 m^3/Pa has
+  // no natural scale of 1; an additive step would leave its range)
+  if (rule == sim::Sign::NonNegative && v > 0) return v * std::exp(sign * step);
   return v + sign * step * std::max(std::abs(v), detail::natural_scale(c, key));
 }
 

@@ -181,6 +181,15 @@ def make_case(afm, work, i, rng, args, shell, effect):
         xm, Fm = measured(mparams, x, f)
         rows.append((xm, Fm + rng.gauss(0, noise)))
     rows.sort()
+    # the effect's size before any refit: rms over the contact rows of (curve with the effect -
+    # curve without, both noise-free) / noise; the truth's, for scoring only
+    base_d, base_F, _ = fem_curve(afm, case, work, shell, extra)
+    diff = []
+    for j in range(1, 81):
+        x = top * j / 80
+        xm, Fm = measured(mparams, x, interp(d, F, x))
+        diff.append(Fm - interp(base_d, base_F, xm) if xm <= base_d[-1] else Fm - interp(base_d, base_F, x))
+    size = math.sqrt(sum(v * v for v in diff) / len(diff)) / noise
     path = os.path.join(work, "blind_%03d.csv" % i)
     with open(path, "w") as f:
         f.write("delta_c_m,force_N\n")
@@ -188,7 +197,7 @@ def make_case(afm, work, i, rng, args, shell, effect):
             f.write("%.10g,%.10g\n" % (x, y))
     # the diagnosis gets the shell's case (the claimed model), never the truth's
     return {"id": i, "shell": shell, "case": case, "effect": effect, "params": params, "noise_N": noise,
-            "fmax_N": fmax, "data": path}
+            "fmax_N": fmax, "data": path, "effect_size": size}
 
 
 def diagnose(afm, work, c, args):
@@ -329,6 +338,13 @@ def write_results(cases, args, secs):
                      len(insep), sum(c["verdict"] == c["effect"] for c in insep),
                      sum(c["verdict"] == "none" and c["effect"] in c.get("absorbed_by_base", []) for c in insep),
                      said, len(insep)))
+    big = [c for c in eff if c.get("effect_size", 0) >= 3]
+    if any("effect_size" in c for c in eff):
+        L.append("- effect size before any refit (rms of the noise-free curve with the effect minus without, over the "
+                 "noise) >= 3: %d cases, top-1 %d/%d (%.0f %%); below 3: %d cases, top-1 %d" % (
+                     len(big), sum(c["verdict"] == c["effect"] for c in big), len(big),
+                     pct(sum(c["verdict"] == c["effect"] for c in big), len(big)), len(eff) - len(big),
+                     sum(c["verdict"] == c["effect"] for c in eff if c not in big)))
     per = {}
     for c in eff:
         per.setdefault(c["effect"], []).append(c["verdict"] == c["effect"])
@@ -346,13 +362,13 @@ def write_results(cases, args, secs):
         if not any(c["effect"] == t for c in done):
             continue
         L.append("| %s | " % t + " | ".join(str(sum(c["effect"] == t and c["verdict"] == v for c in done)) for v in labels) + " |")
-    L += ["", "## Cases", "", "| # | shell | true effect | parameters (true) | verdict | recovered | separable | rms after / noise | base chi2/dof | leave-one-out | onset [nm] | s |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    L += ["", "## Cases", "", "| # | shell | true effect | parameters (true) | size / noise | verdict | recovered | separable | rms after / noise | base chi2/dof | leave-one-out | onset [nm] | s |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         p = ", ".join("%s=%.3g" % kv for kv in c["params"].items())
         r = ", ".join("%s=%.3g" % kv for kv in (c.get("recovered") or {}).items())
-        L.append("| %d | %s | %s | %s | %s%s | %s | %s | %s | %s | %s | %s | %.0f |" % (
-            c["id"], c["shell"], c["effect"], p, c["verdict"], "" if c["verdict"] == c["effect"] else " **miss**", r,
+        L.append("| %d | %s | %s | %s | %s | %s%s | %s | %s | %s | %s | %s | %s | %.0f |" % (
+            c["id"], c["shell"], c["effect"], p, "%.1f" % c["effect_size"] if "effect_size" in c else "-", c["verdict"], "" if c["verdict"] == c["effect"] else " **miss**", r,
             {True: "yes", False: "no"}.get(c.get("separable"), "-"),
             "%.2f" % c["rms_after_over_noise"] if "rms_after_over_noise" in c else "-",
             "%.2f" % c["base_chi2_dof"] if c.get("base_chi2_dof") is not None else "-",
