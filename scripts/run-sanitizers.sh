@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The sanitizer suite: builds afmshell, the fast (unit-labelled) tests and the libFuzzer
-# targets with AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g, assertions on)
-# into build-asan/, runs `ctest -L unit` under them, then a smoke run of every fuzz target
+# targets with AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -gline-tables-only,
+# assertions on) into build-asan/ (SANITIZE_BUILD), runs `ctest -L unit` under them, then a smoke run of every fuzz target
 # (FUZZ_SMOKE_RUNS executions each, default 10000, at most FUZZ_SMOKE_MAX_TIME = 60 s each).
 # Any sanitizer report fails the run (UBSan does not recover; LeakSanitizer is on). .ci/run calls it after scripts/run-tests.sh.
 #
@@ -10,22 +10,20 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 t0=$(date +%s)
-build=build-asan
+build=${SANITIZE_BUILD:-build-asan}
 jobs=${SANITIZE_JOBS:-$(nproc)}
 [ "$jobs" -gt 2 ] && jobs=2
 
+# -gline-tables-only: the reports' stack traces keep function, file and line, without the
+# full debug info (types, variables) that made the objects 2-3x larger and every link slower.
+# Only the fast tests: the test files tests/CMakeLists.txt labels "unit" (file names without
+# slow|curve|paper), linked into one executable, unit_tests (AFM_UNIT_TESTS_ONE_EXECUTABLE:
+# the same CTest tests, one instrumented link instead of one per file); the slow curve tests
+# are not even built here. CI time: docs/benchmarks.md ("CI time").
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Asan \
-  -DCMAKE_CXX_FLAGS_ASAN="-O1 -g" -DAFM_SANITIZE=ON -DAFM_FUZZ=ON \
-  -DAFM_BUILD_TESTS=ON -DAFM_BUILD_BENCH=OFF >/dev/null
-
-# Only the fast tests: the test executables tests/CMakeLists.txt labels "unit" (file names
-# without slow|curve|paper), so that the slow curve tests are not even built here.
-unit_tests=()
-for f in tests/test_*.cpp; do
-  name=$(basename "$f" .cpp)
-  [[ $name =~ slow|curve|paper ]] || unit_tests+=("$name")
-done
-cmake --build "$build" -j"$jobs" --target afmshell fuzz_targets "${unit_tests[@]}"
+  -DCMAKE_CXX_FLAGS_ASAN="-O1 -gline-tables-only" -DAFM_SANITIZE=ON -DAFM_FUZZ=ON \
+  -DAFM_BUILD_TESTS=ON -DAFM_BUILD_BENCH=OFF -DAFM_UNIT_TESTS_ONE_EXECUTABLE=ON >/dev/null
+cmake --build "$build" -j"$jobs" --target afmshell fuzz_targets unit_tests
 t1=$(date +%s)
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
