@@ -92,6 +92,11 @@ struct Candidate {
   std::vector<std::pair<std::string, double>> start; ///< keys switched on at these values
   bool contact = false;                               ///< the fit's own contact shift
   std::string skip;
+  /// Values of its one key tried before the fit, across the library's physical range: the fit
+  /// starts from the one with the smallest sum of squares (with the base keys at the base fit).
+  /// A physical effect's chi^2 is far from quadratic over its range (a prestress of 0.3 % on a
+  /// polymer shell is a 55-sigma change), and from a single start the LM stalls on the way.
+  std::vector<double> scan;
 };
 
 const char* kind_name(model::EffectKind k) {
@@ -129,11 +134,19 @@ std::vector<Candidate> candidates(const model::Case& c, const DiagnoseOptions& o
       // the strain whose Laplace tension T0 = 2 chi e (chi: the 2-d stretch modulus) is a tenth of
       // the data's force per deformation over 2 pi: a pre-tension that stiffens the start by ~10 %
       const double chi = detail::natural_scale(c, "area_dilatation_modulus");
-      k.start = {{"prestretch", 1 + std::clamp(0.1 * fmax / dmax / (2 * M_PI) / (2 * chi), 1e-7, 0.01)}};
-    } else if (k.effect == "drainage")
+      const double e = std::clamp(0.1 * fmax / dmax / (2 * M_PI) / (2 * chi), 1e-7, 0.01);
+      k.start = {{"prestretch", 1 + e}};
+      for (int j = 0; j <= 6; ++j) k.scan.push_back(1 + e * std::pow(10.0, 0.5 * j)); // steps of sqrt(10)
+      while (!k.scan.empty() && k.scan.back() > 1.05) k.scan.pop_back(); // the library's range
+    } else if (k.effect == "drainage") {
       // a tenth of the shell's own volume compliance pi R0^4 / chi (docs/effects.md)
-      k.start = {{"drainage_compliance", 0.1 * M_PI * std::pow(c.shell.radius, 4) / detail::natural_scale(c, "area_dilatation_modulus")}};
-    else if (k.effect == "plastic_bending") k.start = {{"yield_stress", 5e7}};
+      const double own = M_PI * std::pow(c.shell.radius, 4) / detail::natural_scale(c, "area_dilatation_modulus");
+      k.start = {{"drainage_compliance", 0.1 * own}};
+      k.scan = {0.1 * own, 0.3 * own, own, 3 * own, 10 * own};
+    } else if (k.effect == "plastic_bending") {
+      k.start = {{"yield_stress", 5e7}};
+      k.scan = {1e7, 2.5e7, 5e7, 1e8, 2.5e8};
+    }
     else {
       for (const model::EffectParameter& p : e.parameters) {
         const std::string key(p.key);
@@ -471,6 +484,39 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     }
     say("candidate " + k.effect);
     const auto tc = std::chrono::steady_clock::now();
+    if (k.scan.size() > 1 && k.start.size() == 1) {
+      // with the base keys at the base fit and at the case's own values: the base fit's have
+      // absorbed what they could of the effect (a stiffer E for a prestress), so a large value
+      // of the effect overshoots there and is only seen to fit with the claimed moduli
+      double best_rss = std::numeric_limits<double>::infinity(), best = k.start.front().second;
+      const model::Case* best_base = &ck;
+      model::Case claimed = ck;
+      for (const std::string& key : base_keys) sim::set_key(claimed, key, sim::get_key(c0, key));
+      for (const model::Case* base : {&ck, &claimed})
+      for (double v : k.scan) {
+        model::Case cs = *base;
+        sim::set_key(cs, k.start.front().first, v);
+        double rss = 0;
+        try {
+          const sim::SimulatedCurve sc = (*measured)(cs);
+          for (std::size_t i = 0; i < data.delta_c.size() && std::isfinite(rss); ++i) {
+            if (!d.base.fitted_row[i]) continue;
+            const auto f = model_at(sc, data.delta_c[i]);
+            rss = f ? rss + (data.force[i] - *f) * (data.force[i] - *f) : std::numeric_limits<double>::infinity();
+          }
+        } catch (const std::exception&) {
+          rss = std::numeric_limits<double>::infinity();
+        }
+        if (rss < best_rss) best_rss = rss, best = v, best_base = base;
+      }
+      if (best_base != &ck) ck = claimed;
+      sim::set_key(ck, k.start.front().first, best);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s: started at %s = %.6g with the %s base keys, the best of %zu values across its range",
+                    k.effect.c_str(), k.start.front().first.c_str(), best, best_base == &ck ? "fitted" : "case's",
+                    2 * k.scan.size());
+      notes.push_back(buf);
+    }
     FitResult fr;
     try {
       fr = fit(data, ck, fk);
