@@ -23,7 +23,6 @@
 // settings as there too: points, max_force, [run] continuation, the wall homotopy's solvers), and
 // only the path following (trace_curve) is timed: `afmshell curve` also solves the snapshot
 // shapes and writes the files, which this leaves out.
-#include <sys/resource.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -40,6 +39,7 @@
 #include "model/model.hpp"
 #include "path/continuation.hpp"
 #include "shooting/multiple_shooting.hpp"
+#include "cpu_time.hpp"
 
 using namespace afm;
 
@@ -48,12 +48,6 @@ model::Case load(const std::string& stem) {
   return io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
 }
 
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
 
 struct Timing {
   double wall = 1e300, cpu = 0;
@@ -86,14 +80,8 @@ Timing time_curve(model::Case c, int points, int repeats, const Variant& v = {})
       ns.reuse_jacobian = v.reuse_jacobian;
       sh->set_newton_settings(ns);
     }
-    path::PathSettings ps;
+    path::PathSettings ps = sim::path_settings(c, m); // as afmshell curve builds them
     ps.tangent_predictor = v.tangent_predictor;
-    ps.max_deformation = c.run.max_deformation / m.scales.length;
-    if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
-    ps.points = c.run.points;
-    ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
-                                                                               : path::Continuation::Natural;
-    ps.solver_for = sim::homotopy_solvers(c);  // walls that differ: the wall homotopy, as in afmshell curve
     path::ForceCurve curve = path::trace_curve(*solver, m, ps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - c0;

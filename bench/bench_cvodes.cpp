@@ -3,7 +3,6 @@
 // (Jacobian passes, assembled Jacobians, residual passes, solves rescued by the accurate mode)
 // and the CPU time; with a third argument the curve (Delta_C [m], F [N]) is written there.
 //   build/bench/bench_cvodes STEM [cvodes|odeint] [curve.csv] [points]
-#include <sys/resource.h>
 #include <cstdio>
 #include <string>
 
@@ -14,17 +13,9 @@
 #include "path/continuation.hpp"
 #include "shooting/multiple_shooting.hpp"
 #include "sim/solver_factory.hpp"
+#include "cpu_time.hpp"
 
 using namespace afm;
-
-namespace {
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-} // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -38,13 +29,7 @@ int main(int argc, char** argv) {
   const double c0 = cpu_seconds();
   nlohmann::json settings;
   auto solver = sim::make_solver(m, c, settings);
-  path::PathSettings ps;
-  ps.max_deformation = c.run.max_deformation / m.scales.length;
-  if (c.run.max_force) ps.max_force = *c.run.max_force / m.scales.force();
-  ps.points = c.run.points;
-  ps.continuation = c.run.continuation == model::ContinuationKind::Arclength ? path::Continuation::Arclength
-                                                                             : path::Continuation::Natural;
-  ps.solver_for = sim::homotopy_solvers(c);
+  const path::PathSettings ps = sim::path_settings(c, m);
   const path::ForceCurve curve = path::trace_curve(*solver, m, ps);
   const double cpu = cpu_seconds() - c0;
   shooting::NewtonReport w;

@@ -9,7 +9,6 @@
 // source (forward differences of whole curves; the curve's implicit-function derivatives).
 // Only analysis::fit is timed, without the chi^2 profile (profile_points = 0: it adds one
 // curve per point) and without reading or writing files.
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -21,17 +20,11 @@
 #include "io/case_file.hpp"
 #include "sim/case_keys.hpp"
 #include "sim/simulate.hpp"
+#include "cpu_time.hpp"
 
 using namespace afm;
 
 namespace {
-
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
 
 analysis::DeformationData definity_data(const model::Case& truth) {
   model::Case c = truth;
