@@ -168,16 +168,21 @@ TEST(DiagnoseNoise, LackOfFitIsUniformOnWhiteNoiseAndSmallOnATrend) {
   EXPECT_FALSE(analysis::lack_of_fit({0, 1, 2}, {0, 0, 0}, 1.0).tested);
 }
 
+/// A cantilever compliance of 40 % of the largest deformation at F_max, on eqn (17b) data.
+model::MeasurementEffects hidden_compliance() {
+  model::Case c = testcases::soft_shell();
+  c.run.max_deformation = 320e-9;
+  model::MeasurementEffects me;
+  me.cantilever_stiffness = *law_17b(c).force_at(300e-9) / 120e-9;
+  return me;
+}
+
 // With both moduli free, a compliance of even 60 % of the deformation is absorbed by them on a
 // Reissner-plus-cubic curve (the base fit reaches the noise floor: F = a D + b D^3 is flexible
 // enough); with the bending modulus known, 40 % is a gap, named and recovered (15 % is not:
 // the likelihood ratio stays at 5.7, below the bar).
 TEST(DiagnoseVerdict, CantileverComplianceIsNamedAndRecovered) {
-  model::MeasurementEffects me;
-  model::Case c = testcases::soft_shell();
-  c.run.max_deformation = 320e-9;
-  const double fmax = *law_17b(c).force_at(300e-9);
-  me.cantilever_stiffness = fmax / 120e-9; // 40 % of the largest deformation at F_max
+  const model::MeasurementEffects me = hidden_compliance();
   const analysis::Diagnosis d = run(law_data(me), {}, {"area_dilatation_modulus"});
   ASSERT_EQ(d.status, "ok") << d.reason;
   EXPECT_EQ(d.verdict, "cantilever_compliance") << d.verdict_reason;
@@ -210,11 +215,7 @@ TEST(DiagnoseVerdict, ForceBaselineIsNamed) {
 }
 
 TEST(DiagnoseVerdict, WithTheTrueEffectLeftOutItIsNotAConfidentWrongEffect) {
-  model::MeasurementEffects me;
-  model::Case c = testcases::soft_shell();
-  c.run.max_deformation = 320e-9;
-  const double fmax = *law_17b(c).force_at(300e-9);
-  me.cantilever_stiffness = fmax / 120e-9;
+  const model::MeasurementEffects me = hidden_compliance();
   const analysis::Diagnosis d = run(law_data(me), {"cantilever_compliance"}, {"area_dilatation_modulus"});
   EXPECT_EQ(d.verdict, "unexplained") << d.verdict_reason;
 }
@@ -222,11 +223,7 @@ TEST(DiagnoseVerdict, WithTheTrueEffectLeftOutItIsNotAConfidentWrongEffect) {
 // The leave-one-out verdicts a single run reports are those of runs with --exclude: the
 // candidates' fits do not depend on each other. Refitting them on two threads changes nothing.
 TEST(DiagnoseVerdict, LeaveOneOutOfOneRunIsTheRunWithTheEffectExcluded) {
-  model::MeasurementEffects me;
-  model::Case c = testcases::soft_shell();
-  c.run.max_deformation = 320e-9;
-  const double fmax = *law_17b(c).force_at(300e-9);
-  me.cantilever_stiffness = fmax / 120e-9;
+  const model::MeasurementEffects me = hidden_compliance();
   const analysis::Diagnosis d = run(law_data(me), {}, {"area_dilatation_modulus"}, 2);
   ASSERT_EQ(d.verdict, "cantilever_compliance") << d.verdict_reason;
   const analysis::Diagnosis one = run(law_data(me), {}, {"area_dilatation_modulus"}, 1);

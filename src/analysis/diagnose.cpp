@@ -113,7 +113,7 @@ const char* kind_name(model::EffectKind k) {
 std::vector<Candidate> candidates(const model::Case& c, const DiagnoseOptions& o, double dmax, double fmax) {
   std::vector<Candidate> out;
   for (const model::Effect& e : model::effect_library()) {
-    Candidate k{std::string(e.name), kind_name(e.kind), {}, false, ""};
+    Candidate k{std::string(e.name), kind_name(e.kind), {}, false, "", {}};
     if (std::find(o.exclude.begin(), o.exclude.end(), k.effect) != o.exclude.end()) continue;
     if (e.kind != model::EffectKind::Measurement && !o.physical) {
       k.skip = "physical and core candidates switched off";
@@ -191,7 +191,8 @@ bool plausible(const std::string& key, double v, double dmax, double fmax) {
 
 struct Verdict {
   std::string verdict, reason;
-  int best = -1; ///< index into the ranking of the effect named, or -1
+  int best = -1;      ///< index into the ranking of the effect named, or -1
+  double alpha = 0;   ///< the significance level used: 0.01 / the fitted candidates counted
 };
 
 /// The verdict from the ranking (best first) with `left_out` (an effect name, or "") removed
@@ -201,8 +202,8 @@ Verdict decide_verdict(const std::vector<CandidateResult>& ranking, double base_
                        const std::string& left_out = "") {
   int fitted = 0;
   for (const CandidateResult& r : ranking) fitted += r.fitted && r.effect != left_out;
-  const double alpha = 0.01 / std::max(fitted, 1);
   Verdict v;
+  const double alpha = v.alpha = 0.01 / std::max(fitted, 1);
   for (std::size_t i = 0; i < ranking.size(); ++i) {
     const CandidateResult& r = ranking[i];
     if (r.effect != left_out && (r.status == "converged" || r.status == "not-converged") && r.lrt_p < alpha && r.plausible) {
@@ -589,8 +590,7 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
   const Verdict v = decide_verdict(d.ranking, d.base_chi2_dof, d.base_lack_of_fit_p);
   d.verdict = v.verdict, d.verdict_reason = v.reason;
   const CandidateResult* best = v.best >= 0 ? &d.ranking[v.best] : nullptr;
-  const double alpha = 0.01 / std::max<long>(1, std::count_if(d.ranking.begin(), d.ranking.end(),
-                                                              [](const CandidateResult& r) { return r.fitted; }));
+  const double alpha = v.alpha;
   for (const CandidateResult& r : d.ranking)
     if (r.fitted) d.leave_one_out.emplace_back(r.effect, decide_verdict(d.ranking, d.base_chi2_dof, d.base_lack_of_fit_p, r.effect).verdict);
   // candidates that fit equally well as the top one
