@@ -83,9 +83,14 @@ std::optional<double> model_at(const sim::SimulatedCurve& s, double x) {
   return std::nullopt;
 }
 
-/// The wall-time budget of one trial curve of a candidate's fit: this many times the case's own
-/// curve (the probe), and never less than the floor [s].
-constexpr double kCandidateCurveFactor = 10.0, kCandidateCurveFloorSeconds = 20.0;
+/// The budget of one trial curve of a candidate's fit, in equilibrium solves: this many times
+/// the case's own curve (the probe), and never less than the floor. Solves, not seconds, so that
+/// the verdict does not depend on the machine's load.
+constexpr int kCandidateCurveSolveFactor = 10, kCandidateCurveFloorSolves = 400;
+/// A wall-time bound behind it, for a trial curve whose single solves grind (KINSOL line-search
+/// failures at tiny steps): this many probe curves, at least the floor [s]. It is meant never to
+/// decide on a curve the solve bound lets through.
+constexpr double kCandidateCurveWallFactor = 60.0, kCandidateCurveFloorSeconds = 120.0;
 
 struct Candidate {
   std::string effect, kind;
@@ -299,12 +304,14 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
   fo.source = source;
   double trusted_to = o.trusted_fraction * dmax;
   double probe_seconds = 0;
+  int probe_solves = 0;
   {
     model::Case probe = c;
     probe.run.max_deformation = 1.1 * dmax;
     const auto tp = std::chrono::steady_clock::now();
     const sim::SimulatedCurve s = (*measured)(probe);
     probe_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+    probe_solves = s.curve.solves;
     if (s.buckling_delta_c_m && *s.buckling_delta_c_m > 0 && *s.buckling_delta_c_m < trusted_to / 0.9) {
       trusted_to = 0.9 * *s.buckling_delta_c_m;
       d.notes.push_back("trusted part ends before the case's first buckle");
@@ -464,8 +471,10 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     // A candidate's trial curve that takes many times the case's own has left the region where
     // the candidate could explain the data (a stiff prestress, a yield that stops the buckle):
     // it ends on its budget and the fit counts it as a failed step.
-    const double budget = std::max(kCandidateCurveFloorSeconds, kCandidateCurveFactor * probe_seconds);
-    if (ck.run.time_limit <= 0 || ck.run.time_limit > budget) ck.run.time_limit = budget;
+    const int solves = std::max(kCandidateCurveFloorSolves, kCandidateCurveSolveFactor * probe_solves);
+    if (ck.run.max_solves <= 0 || ck.run.max_solves > solves) ck.run.max_solves = solves;
+    const double wall = std::max(kCandidateCurveFloorSeconds, kCandidateCurveWallFactor * probe_seconds);
+    if (ck.run.time_limit <= 0 || ck.run.time_limit > wall) ck.run.time_limit = wall;
     FitOptions fk = fb;
     fk.fit_contact = k.contact;
     // a candidate whose chi^2 still falls by less than 0.1 over three iterations cannot become
