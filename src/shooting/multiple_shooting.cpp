@@ -52,14 +52,26 @@ ShootingSolver::ShootingSolver(const model::Model& m, ShootingSettings s)
     rho_(e + 3) = m_.fluid.incompressible() ? 1.0 : tension_scale_; // fluid law
   }
 
+  integrator_ = make_integrator(set_.integrator, integrator_settings());
+  // Newton cannot resolve the residual below the integration error: tie the two.
+  set_.newton.fnormtol = std::max(set_.newton.fnormtol, set_.rtol);
+}
+
+IntegratorSettings ShootingSolver::integrator_settings() const {
   IntegratorSettings is;
   is.rtol = set_.rtol;
   is.atol.resize(N_STATES);
   for (int i = 0; i < N_STATES; ++i) is.atol[static_cast<size_t>(i)] = set_.rtol * sigma_y_(i);
   is.state_tolerance_ratio = set_.residual_tolerance_ratio;
-  integrator_ = make_integrator(set_.integrator, is);
-  // Newton cannot resolve the residual below the integration error: tie the two.
-  set_.newton.fnormtol = std::max(set_.newton.fnormtol, set_.rtol);
+  is.batch_segments = set_.batch_segments;
+  is.batch_sensitivities = set_.batch_sensitivities;
+  return is;
+}
+
+void ShootingSolver::set_batch_segments(bool states, bool sensitivities) {
+  set_.batch_segments = states;
+  set_.batch_sensitivities = sensitivities;
+  integrator_ = make_integrator(set_.integrator, integrator_settings());
 }
 
 Eigen::VectorXd ShootingSolver::sphere_guess(const path::Control& c) const {
@@ -238,30 +250,36 @@ int ShootingSolver::evaluate(const path::Control& c, const Eigen::VectorXd& u, E
   if (J && !fresh && !have_propagators_) fresh = true;
   const bool sensitivities = J && fresh;
   const bool reuse_pass = J && !fresh && pass_u_.size() == u.size() && (pass_u_ - u).cwiseAbs().maxCoeff() == 0.0;
-  if (sensitivities) propagators_.resize(static_cast<size_t>(N));
-  if (!J) pass_end_.resize(static_cast<size_t>(N));
-  Eigen::MatrixXd dstart, dend;
-  Eigen::VectorXd y_end;
+  // The segments' starts (and their derivatives with respect to u), then one pass over all
+  // segments (independent initial-value problems), then the assembly.
+  std::vector<SegmentSpan> spans(static_cast<size_t>(N));
+  std::vector<Eigen::VectorXd> y0(static_cast<size_t>(N)), y_ends;
+  std::vector<Eigen::MatrixXd> dstarts(J ? static_cast<size_t>(N) : 0);
   for (int k = 0; k < N; ++k) {
     const auto ks = static_cast<size_t>(k);
     // pole to pole: the last segment runs backward from the south-pole start to node N-1
     const bool backward = full_ && k == N - 1;
-    const Eigen::VectorXd y0 = backward ? south_state(u, J ? &dstart : nullptr) : start_state(u, k, J ? &dstart : nullptr);
-    const double s_from = nodes_[backward ? ks + 1 : ks];
-    const double s_to = nodes_[backward ? ks : ks + 1];
-    SegmentResult r;
-    if (sensitivities) r = integrator_->integrate_sensitivities(system_, s_from, s_to, y0, y_end, propagators_[ks]);
-    else if (reuse_pass) y_end = pass_end_[ks];
-    else r = integrator_->integrate_state(system_, s_from, s_to, y0, y_end);
-    if (r.status != 0) {
-      if (sensitivities) have_propagators_ = false;
-      if (!J) pass_u_.resize(0);
-      return r.status > 0 ? 1 : -1;
-    }
-    if (!J) pass_end_[ks] = y_end;
+    Eigen::MatrixXd* ds = J ? &dstarts[ks] : nullptr;
+    y0[ks] = backward ? south_state(u, ds) : start_state(u, k, ds);
+    spans[ks] = {nodes_[backward ? ks + 1 : ks], nodes_[backward ? ks : ks + 1]};
+  }
+  SegmentResult r;
+  if (sensitivities) r = integrator_->integrate_sensitivities_batch(system_, spans, y0, y_ends, propagators_);
+  else if (reuse_pass) y_ends = pass_end_;
+  else r = integrator_->integrate_states_batch(system_, spans, y0, y_ends);
+  if (r.status != 0) {
+    if (sensitivities) have_propagators_ = false;
+    if (!J) pass_u_.resize(0);
+    return r.status > 0 ? 1 : -1;
+  }
+  if (!J) pass_end_ = y_ends;
+  Eigen::MatrixXd dend;
+  for (int k = 0; k < N; ++k) {
+    const auto ks = static_cast<size_t>(k);
+    const Eigen::VectorXd& y_end = y_ends[ks];
     if (J) {
       const Eigen::MatrixXd& Phi = propagators_[ks];
-      dend = Phi.leftCols(N_STATES) * dstart;
+      dend = Phi.leftCols(N_STATES) * dstarts[ks];
       dend.col(G_P) += Phi.col(N_STATES + P_OVER);
       dend.col(G_ZCS) += Phi.col(N_STATES + ZCS);
     }

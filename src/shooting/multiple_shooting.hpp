@@ -43,6 +43,10 @@ struct ShootingSettings {
   /// Solves that needed the accurate mode (residuals from Jacobian passes) before the solver
   /// keeps to it.
   int accurate_after_rescues = 3;
+  /// CVODES: the segments of a residual pass (and of a Jacobian pass) integrated together as
+  /// one ODE (IntegratorSettings::batch_segments, batch_sensitivities).
+  bool batch_segments = false;
+  bool batch_sensitivities = false;
 };
 
 class ShootingSolver final : public path::EquilibriumSolver {
@@ -67,6 +71,9 @@ class ShootingSolver final : public path::EquilibriumSolver {
   }
   /// Counts of the work done so far (Jacobian passes, assembled Jacobians, residual passes).
   const NewtonReport& work() const { return work_; }
+  /// Switches the batched residual (and Jacobian) passes on or off: a new integrator with the
+  /// same settings otherwise; the kept propagators stay valid.
+  void set_batch_segments(bool states, bool sensitivities = false);
 
   const std::vector<double>& nodes() const { return nodes_; }
   bool pole_to_pole() const { return full_; }
@@ -116,6 +123,7 @@ class ShootingSolver final : public path::EquilibriumSolver {
   Eigen::VectorXd sigma_u_, sigma_y_, rho_;
   double tension_scale_ = 1e-3;
   ShellSystem system_;
+  IntegratorSettings integrator_settings() const;
   std::unique_ptr<SegmentIntegrator> integrator_;
   std::vector<Eigen::MatrixXd> propagators_;    ///< per segment, from the last Jacobian pass
   bool have_propagators_ = false;

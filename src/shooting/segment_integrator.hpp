@@ -40,6 +40,21 @@ struct IntegratorSettings {
   bool augmented_sensitivities = false;
   /// Tolerances of the residual passes relative to rtol / atol.
   double state_tolerance_ratio = 1.0;
+  /// CVODES, Adams: integrate_states_batch integrates all segments of a pass as one ODE in
+  /// tau = (s - s_a) / (s_b - s_a) in [0, 1] (one vector of N n components, one start-up per
+  /// pass, each segment's error test on its own block's WRMS norm) instead of one segment after
+  /// the other. Off: the batch entry points loop over the per-segment ones.
+  bool batch_segments = false;
+  /// The same for integrate_sensitivities_batch (the Jacobian passes). Off: with one step
+  /// sequence for all, every segment takes the steps of the most demanding one (the pole's, 4x
+  /// the others' on a lipid shell), which costs more than the start-ups it saves
+  /// (docs/benchmarks.md, issue 9 fourth round).
+  bool batch_sensitivities = false;
+};
+
+/// One segment of a batch, integrated from s_a to s_b (s_b < s_a: backward).
+struct SegmentSpan {
+  double s_a = 0.0, s_b = 0.0;
 };
 
 struct SegmentResult {
@@ -47,6 +62,7 @@ struct SegmentResult {
   std::string message;
   double s_fail = 0.0;       ///< where it failed
   long steps = 0;
+  int segment = -1;          ///< batch: the segment that failed (-1: none, or not known)
 };
 
 class SegmentIntegrator {
@@ -65,6 +81,18 @@ class SegmentIntegrator {
                                           const Eigen::VectorXd& y0,
                                           const std::vector<double>& samples,
                                           Eigen::MatrixXd& states, Eigen::VectorXd& q) = 0;
+  /// The segments of one pass, each from its own start y0[i] (independent initial-value
+  /// problems): y_end[i] = y_i(spans[i].s_b). The first failure fails the batch (status, segment,
+  /// s_fail). This default integrates them one after the other with integrate_state.
+  virtual SegmentResult integrate_states_batch(const SegmentProblem& p, const std::vector<SegmentSpan>& spans,
+                                               const std::vector<Eigen::VectorXd>& y0,
+                                               std::vector<Eigen::VectorXd>& y_end);
+  /// As integrate_states_batch, with Phi[i] = d y_end[i] / d (y0[i], params) (n x (n + n_params));
+  /// the default loops over integrate_sensitivities.
+  virtual SegmentResult integrate_sensitivities_batch(const SegmentProblem& p, const std::vector<SegmentSpan>& spans,
+                                                      const std::vector<Eigen::VectorXd>& y0,
+                                                      std::vector<Eigen::VectorXd>& y_end,
+                                                      std::vector<Eigen::MatrixXd>& Phi);
 };
 
 std::unique_ptr<SegmentIntegrator> make_cvodes_integrator(const IntegratorSettings& settings);
