@@ -60,6 +60,39 @@ TEST(DiagnoseChangePoint, PureNoiseHasNone) {
   EXPECT_LE(found, 1);
 }
 
+// A prediction whose base keys are uncertain drifts coherently along the curve: residuals
+// r = g(x) delta + noise with delta a 2-sigma error of the key. Read per row (z_i = r_i /
+// sqrt(cov_ii)) the drift is a gap in nearly every draw; read against the full covariance it
+// is none, while a hinge the key cannot make is still found where it is.
+TEST(DiagnoseChangePoint, DriftWithinTheKeysUncertaintyIsNoGapButAHingeIs) {
+  const int n = 100;
+  const double c = 5.0; // the key's standard error, in force units per unit of g
+  std::vector<double> x(n);
+  Eigen::MatrixXd cov(n, n);
+  for (int i = 0; i < n; ++i) x[std::size_t(i)] = i / double(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) cov(i, j) = (i == j) + c * c * x[std::size_t(i)] * x[std::size_t(i)] * x[std::size_t(j)] * x[std::size_t(j)];
+  int per_row = 0, correlated = 0, hinges = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::vector<double> r(n), z(n), hinge(n);
+    for (int i = 0; i < n; ++i) {
+      const double xi = x[std::size_t(i)];
+      r[std::size_t(i)] = g(rng) + 2.0 * c * xi * xi;
+      z[std::size_t(i)] = r[std::size_t(i)] / std::sqrt(cov(i, i));
+      hinge[std::size_t(i)] = g(rng) + (xi > 0.6 ? 30 * (xi - 0.6) : 0.0);
+    }
+    per_row += analysis::hinge_change_point(x, z).found;
+    correlated += analysis::hinge_change_point(x, r, cov).found;
+    const analysis::ChangePoint h = analysis::hinge_change_point(x, hinge, cov);
+    hinges += h.found && std::abs(h.onset - 0.6) <= 0.08;
+  }
+  EXPECT_GE(per_row, 15);
+  EXPECT_LE(correlated, 1);
+  EXPECT_GE(hinges, 18);
+}
+
 sim::SimulatedCurve law_17b(const model::Case& c) {
   const model::Model m = model::make_model(c);
   sim::SimulatedCurve s;

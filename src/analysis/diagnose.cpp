@@ -382,11 +382,13 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     if (!f) continue;
     xs.push_back(data.delta_c[i]), rs.push_back(data.force[i] - *f);
   }
-  // The prediction's own uncertainty: the trusted fit's covariance carried to each row by the
-  // curve's derivatives, var_i = g_i^T C g_i, and z_i = r_i / sqrt(sigma^2 + var_i). Keys that
-  // the trusted part cannot fix (both lipid moduli on a Reissner-only start, where only their
-  // product counts) widen the band instead of opening a gap that is not there.
-  std::vector<double> pred_var(xs.size(), 0.0);
+  // The prediction's own uncertainty: the trusted fit's covariance C of the base keys carried to
+  // the rows by the curve's derivatives G, cov = sigma^2 I + G C G^T, and the change point read
+  // by generalised least squares against it. Keys that the trusted part cannot fix well (both
+  // lipid moduli on a Reissner-only start, where only their product counts) then leave a
+  // prediction that drifts coherently along the curve without opening a gap: a per-row band
+  // (z_i = r_i / sqrt(cov_ii)) treats that drift as independent in every row and read a gap of
+  // delta chi^2 ~120 into the blind lipid controls (docs/diagnosis.md).
   if (!xs.empty()) {
     const std::size_t nb = base_keys.size();
     bool known = d.trusted.values.size() >= nb && d.trusted.correlation.size() >= nb;
@@ -400,18 +402,22 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
     if (!known) {
       d.notes.push_back("the trusted part does not fix the base keys (" + (why.empty() ? "singular covariance" : why) +
                         "): no onset is read from its prediction");
-      pred_var.assign(xs.size(), std::numeric_limits<double>::infinity());
+      d.change = hinge_change_point(xs, std::vector<double>(xs.size(), 0.0));
     } else {
-      for (std::size_t i = 0; i < xs.size(); ++i)
-        for (std::size_t a = 0; a < nb; ++a)
-          for (std::size_t b = 0; b < nb; ++b)
-            pred_var[i] += g[a][i] * g[b][i] * *d.trusted.values[a].stderr_ * *d.trusted.values[b].stderr_ *
-                           d.trusted.correlation[a][b];
+      const auto n_rows = static_cast<Eigen::Index>(xs.size());
+      Eigen::MatrixXd G(n_rows, static_cast<Eigen::Index>(nb)), C(G.cols(), G.cols());
+      for (std::size_t a = 0; a < nb; ++a) {
+        for (Eigen::Index i = 0; i < n_rows; ++i) G(i, Eigen::Index(a)) = g[a][std::size_t(i)];
+        for (std::size_t b = 0; b < nb; ++b)
+          C(Eigen::Index(a), Eigen::Index(b)) = *d.trusted.values[a].stderr_ * *d.trusted.values[b].stderr_ *
+                                                d.trusted.correlation[a][b];
+      }
+      const Eigen::MatrixXd cov = s2 * Eigen::MatrixXd::Identity(n_rows, n_rows) + G * C * G.transpose();
+      d.change = hinge_change_point(xs, rs, cov);
     }
+  } else {
+    d.change = hinge_change_point(xs, rs);
   }
-  std::vector<double> zs(xs.size());
-  for (std::size_t i = 0; i < xs.size(); ++i) zs[i] = rs[i] / std::sqrt(s2 + std::max(0.0, pred_var[i]));
-  d.change = hinge_change_point(xs, zs);
   d.gap_range_m = d.change.found ? std::array<double, 2>{d.change.onset, dmax} : std::array<double, 2>{0.0, dmax};
   if (d.change.found && !prediction.delta_c_m.empty()) {
     const double x = d.change.onset;

@@ -17,6 +17,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "analysis/deformation_data.hpp"
@@ -57,6 +58,14 @@ struct ChangePoint {
   double threshold = 0;     ///< 2 ln n + 6: a Bonferroni-type bar for a scan over n positions
 };
 ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& z);
+/// The same scan for residuals r with covariance cov (n x n, positive definite), by generalised
+/// least squares: Delta chi^2(k) = (h_k^T cov^-1 r)^2 / (h_k^T cov^-1 h_k). With
+/// cov = sigma^2 I + G C G^T (G: the curve's derivatives at the rows, C: the trusted fit's
+/// covariance of the base keys) a residual that a change of the base keys within their
+/// uncertainty explains is no gap, however coherent along the curve; a diagonal cov gives
+/// hinge_change_point(x, r / sqrt(cov_ii)).
+ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& r,
+                               const Eigen::MatrixXd& cov);
 
 struct DiagnoseOptions {
   std::vector<std::string> free;        ///< base keys; empty: the case's form's moduli

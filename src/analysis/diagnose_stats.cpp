@@ -75,22 +75,13 @@ LackOfFit lack_of_fit(const std::vector<double>& x, const std::vector<double>& r
   return l;
 }
 
-ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& z) {
-  if (x.size() != z.size()) throw std::invalid_argument("hinge_change_point: sizes differ");
+namespace {
+/// The best hinge of a scan: gain[k] = Delta chi^2 of a hinge at x_k (-1 where none was tried).
+ChangePoint best_hinge(const std::vector<double>& x, const std::vector<double>& gain) {
   ChangePoint cp;
   const std::size_t n = x.size();
   cp.threshold = 2 * std::log(std::max<std::size_t>(n, 2)) + 6;
   if (n < 6) return cp;
-  // Delta chi^2(k) = (sum z_i h_i)^2 / sum h_i^2, h_i = (x_i - x_k)_+: the drop of sum z^2.
-  std::vector<double> gain(n, -1);
-  for (std::size_t k = 0; k + 3 < n; ++k) {
-    double num = 0, den = 0;
-    for (std::size_t i = k + 1; i < n; ++i) {
-      const double h = x[i] - x[k];
-      num += z[i] * h, den += h * h;
-    }
-    if (den > 0) gain[k] = num * num / den;
-  }
   std::size_t best = 0;
   for (std::size_t k = 0; k < n; ++k)
     if (gain[k] > gain[best]) best = k;
@@ -102,6 +93,42 @@ ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<d
   for (std::size_t k = 0; k < n; ++k)
     if (gain[k] >= 0 && gain[best] - gain[k] <= 2.0) cp.lo = std::min(cp.lo, x[k]), cp.hi = std::max(cp.hi, x[k]);
   return cp;
+}
+} // namespace
+
+ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& z) {
+  if (x.size() != z.size()) throw std::invalid_argument("hinge_change_point: sizes differ");
+  const std::size_t n = x.size();
+  // Delta chi^2(k) = (sum z_i h_i)^2 / sum h_i^2, h_i = (x_i - x_k)_+: the drop of sum z^2.
+  std::vector<double> gain(n, -1);
+  for (std::size_t k = 0; k + 3 < n; ++k) {
+    double num = 0, den = 0;
+    for (std::size_t i = k + 1; i < n; ++i) {
+      const double h = x[i] - x[k];
+      num += z[i] * h, den += h * h;
+    }
+    if (den > 0) gain[k] = num * num / den;
+  }
+  return best_hinge(x, gain);
+}
+
+ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& r,
+                               const Eigen::MatrixXd& cov) {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  if (r.size() != x.size() || cov.rows() != n || cov.cols() != n)
+    throw std::invalid_argument("hinge_change_point: sizes differ");
+  std::vector<double> gain(x.size(), -1);
+  if (n < 6) return best_hinge(x, gain);
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("hinge_change_point: covariance not positive definite");
+  const Eigen::VectorXd w = llt.solve(Eigen::Map<const Eigen::VectorXd>(r.data(), n)); // cov^-1 r
+  Eigen::VectorXd h(n);
+  for (Eigen::Index k = 0; k + 3 < n; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) h(i) = i > k ? x[std::size_t(i)] - x[std::size_t(k)] : 0.0;
+    const double den = h.dot(llt.solve(h));
+    if (den > 0) gain[std::size_t(k)] = std::pow(h.dot(w), 2) / den;
+  }
+  return best_hinge(x, gain);
 }
 
 } // namespace afm::analysis
