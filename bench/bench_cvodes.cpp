@@ -1,7 +1,7 @@
 // The CVODES segment integrator's work on one case (issue 9): one full curve with the case's
 // own [run] settings and the solver of `afmshell curve` (sim::make_solver), then the Newton work
 // (Jacobian passes, assembled Jacobians, residual passes, solves rescued by the accurate mode)
-// and the CPU time; with a third argument the curve (Delta_C [m], F [N]) is written there ("-":
+// and the CPU time (STEM: a case of cases/, or a path ending in .toml); with a third argument the curve (Delta_C [m], F [N]) is written there ("-":
 // not written). A fifth argument sets the passes in every solver of the curve, homotopy included:
 // "segments" (one segment after the other), "batch" (residual passes batched,
 // ShootingSettings::batch_segments), "batch-all" (Jacobian passes too, batch_sensitivities).
@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_cvodes STEM [cvodes|odeint] [curve.csv|-] [points|0] [segments|batch|batch-all]\n");
     return 2;
   }
-  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/" + argv[1] + ".toml");
+  const std::string stem = argv[1];
+  model::Case c = io::read_case(stem.ends_with(".toml") ? stem : std::string(AFM_SOURCE_DIR) + "/cases/" + stem + ".toml");
   if (argc > 2) c.run.integrator = argv[2];
   if (argc > 4 && std::stoi(argv[4]) > 0) c.run.points = std::stoi(argv[4]);
   const model::Model m = model::make_model(c);

@@ -58,9 +58,12 @@ TEST(BatchSegments, SameEndStatesAndPropagatorsAsOneAfterTheOther) {
 
   std::vector<Eigen::VectorXd> ys, yb, ys_sens, yb_sens;
   std::vector<Eigen::MatrixXd> Phis, Phib;
-  ASSERT_EQ(one_by_one->integrate_states_batch(sys, spans, y0, ys).status, 0);
+  const shooting::SegmentResult rs = one_by_one->integrate_states_batch(sys, spans, y0, ys);
+  ASSERT_EQ(rs.status, 0);
+  // all segments in one group (no Jacobian pass yet to group them by their steps)
   const shooting::SegmentResult rb = batched->integrate_states_batch(sys, spans, y0, yb);
   ASSERT_EQ(rb.status, 0) << rb.message;
+  EXPECT_LT(rb.steps, rs.steps);
   ASSERT_EQ(one_by_one->integrate_sensitivities_batch(sys, spans, y0, ys_sens, Phis).status, 0);
   ASSERT_EQ(batched->integrate_sensitivities_batch(sys, spans, y0, yb_sens, Phib).status, 0);
   // and against a reference at 1e-13: the batch, whose steps serve its most demanding
@@ -87,6 +90,22 @@ TEST(BatchSegments, SameEndStatesAndPropagatorsAsOneAfterTheOther) {
   EXPECT_LT(worst_sens_state, 2e-8);
   EXPECT_LT(worst_phi, 1e-6);
   EXPECT_LE(error_batched, error_alone);
+
+  // grouped by the steps of a Jacobian pass that integrated the segments alone
+  is.batch_sensitivities = false;
+  auto grouped = shooting::make_cvodes_integrator(is);
+  std::vector<Eigen::VectorXd> yg, yg_sens;
+  std::vector<Eigen::MatrixXd> Phig;
+  const shooting::SegmentResult rj = grouped->integrate_sensitivities_batch(sys, spans, y0, yg_sens, Phig);
+  ASSERT_EQ(rj.status, 0);
+  EXPECT_EQ(Phig, Phis);
+  const shooting::SegmentResult rg = grouped->integrate_states_batch(sys, spans, y0, yg);
+  ASSERT_EQ(rg.status, 0);
+  EXPECT_LT(rg.steps, rs.steps);
+  double worst_grouped = 0.0;
+  for (size_t i = 0; i < spans.size(); ++i)
+    worst_grouped = std::max(worst_grouped, rel_diff(yg[i], ys[i], Eigen::VectorXd::Constant(shooting::N_STATES, 1e-3)));
+  EXPECT_LT(worst_grouped, 2e-7);
 }
 
 TEST(BatchSegments, ShootingResidualAndJacobianAsOneAfterTheOther) {
@@ -100,6 +119,7 @@ TEST(BatchSegments, ShootingResidualAndJacobianAsOneAfterTheOther) {
     for (Eigen::Index i = 0; i < u.size(); ++i) u(i) += 1e-4 * std::sin(1.0 + i);
     Eigen::VectorXd Fs, Fb, Fjs, Fjb;
     Eigen::MatrixXd Js, Jb;
+    solver.set_batch_segments(false, false);
     ASSERT_EQ(solver.residual(c, u, Fs, nullptr), 0);
     ASSERT_EQ(solver.residual(c, u, Fjs, &Js), 0);
     solver.set_batch_segments(true, true);

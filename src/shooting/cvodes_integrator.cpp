@@ -516,35 +516,42 @@ class CvodesIntegrator final : public SegmentIntegrator {
                                               const std::vector<Eigen::VectorXd>& y0,
                                               std::vector<Eigen::VectorXd>& y_end,
                                               std::vector<Eigen::MatrixXd>& Phi) override {
-    if (!settings_.batch_sensitivities || settings_.sensitivity_method != Multistep::Adams ||
-        settings_.augmented_sensitivities || spans.empty())
-      return SegmentIntegrator::integrate_sensitivities_batch(p, spans, y0, y_end, Phi);
-    return combined_sensitivities(p, spans, y0, y_end, Phi);
+    if (settings_.batch_sensitivities && settings_.sensitivity_method == Multistep::Adams &&
+        !settings_.augmented_sensitivities && !spans.empty())
+      return combined_sensitivities(p, spans, y0, y_end, Phi);
+    // one segment after the other; their steps set the residual passes' groups
+    y_end.resize(spans.size());
+    Phi.resize(spans.size());
+    std::vector<long> steps(spans.size());
+    SegmentResult total;
+    for (size_t i = 0; i < spans.size(); ++i) {
+      SegmentResult r = integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
+      total.steps += r.steps;
+      if (r.status != 0) {
+        r.segment = static_cast<int>(i);
+        r.steps = total.steps;
+        return r;
+      }
+      steps[i] = r.steps;
+    }
+    if (settings_.batch_segments) {
+      groups_ = step_groups(steps, kStepCostRatio);
+      groups_size_ = spans.size();
+    }
+    return total;
   }
 
  private:
-  /// A residual pass in groups (step_groups): every kRegroupEvery-th pass, and whenever the
-  /// last measuring pass failed or the segments changed, the segments run alone and their steps
-  /// set the groups of the next passes.
+  /// A residual pass in groups (step_groups of the segments' steps in the last Jacobian pass,
+  /// which integrates them alone; before the first one, all segments in one group).
   template <class Alone, class Together>
   SegmentResult grouped(size_t N, Alone alone, Together together) {
-    SegmentResult total;
-    if (alone_steps_.size() != N || state_batches_++ % kRegroupEvery == 0) {
-      alone_steps_.assign(N, 0);
-      for (size_t i = 0; i < N; ++i) {
-        SegmentResult r = alone(i);
-        total.steps += r.steps;
-        if (r.status != 0) {
-          alone_steps_.clear();
-          r.segment = static_cast<int>(i);
-          r.steps = total.steps;
-          return r;
-        }
-        alone_steps_[i] = r.steps;
-      }
-      groups_ = step_groups(alone_steps_, kStepCostRatio);
-      return total;
+    if (groups_size_ != N) {
+      groups_.assign(1, std::vector<size_t>(N));
+      for (size_t i = 0; i < N; ++i) groups_[0][i] = i;
+      groups_size_ = N;
     }
+    SegmentResult total;
     for (const auto& g : groups_) {
       SegmentResult r = g.size() == 1 ? alone(g[0]) : together(g);
       total.steps += r.steps;
@@ -556,7 +563,6 @@ class CvodesIntegrator final : public SegmentIntegrator {
     }
     return total;
   }
-  static constexpr long kRegroupEvery = 50;
   /// a / b of step_groups for the residual passes: a state step alone 2.4 us, each further
   /// segment in a batch ~0.8 us (docs/benchmarks.md, issue 9 fourth round).
   static constexpr double kStepCostRatio = 2.0;
@@ -691,9 +697,8 @@ class CvodesIntegrator final : public SegmentIntegrator {
   Callbacks cb_;
   std::unique_ptr<CvodesMemory> state_, sens_, obs_;
   std::map<int, std::unique_ptr<CvodesMemory>> batch_state_, batch_sens_; ///< by group size
-  std::vector<long> alone_steps_;                  ///< residual passes: each segment's steps alone
-  std::vector<std::vector<size_t>> groups_;        ///< and the groups they give
-  long state_batches_ = 0;
+  std::vector<std::vector<size_t>> groups_; ///< of the residual passes, for groups_size_ segments
+  size_t groups_size_ = 0;
 };
 
 } // namespace

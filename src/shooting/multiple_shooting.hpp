@@ -43,9 +43,13 @@ struct ShootingSettings {
   /// Solves that needed the accurate mode (residuals from Jacobian passes) before the solver
   /// keeps to it.
   int accurate_after_rescues = 3;
-  /// CVODES: the segments of a residual pass (and of a Jacobian pass) integrated together as
-  /// one ODE (IntegratorSettings::batch_segments, batch_sensitivities).
-  bool batch_segments = false;
+  /// CVODES: the segments of a residual pass integrated together as one ODE, in groups of
+  /// similar step counts (IntegratorSettings::batch_segments). The batched passes are more
+  /// accurate at the same tolerance (each segment takes the steps of its group's most demanding
+  /// one), so modified Newton fails less: 1.07-3x less CPU per curve, curves the same to 4e-8
+  /// of F_max (docs/benchmarks.md, issue 9 fourth round).
+  bool batch_segments = true;
+  /// The Jacobian passes batched too (IntegratorSettings::batch_sensitivities): slower, off.
   bool batch_sensitivities = false;
 };
 

@@ -40,10 +40,12 @@ struct IntegratorSettings {
   bool augmented_sensitivities = false;
   /// Tolerances of the residual passes relative to rtol / atol.
   double state_tolerance_ratio = 1.0;
-  /// CVODES, Adams: integrate_states_batch integrates all segments of a pass as one ODE in
-  /// tau = (s - s_a) / (s_b - s_a) in [0, 1] (one vector of N n components, one start-up per
-  /// pass, each segment's error test on its own block's WRMS norm) instead of one segment after
-  /// the other. Off: the batch entry points loop over the per-segment ones.
+  /// CVODES, Adams: integrate_states_batch integrates the segments of a pass in groups, each as
+  /// one ODE in tau = (s - s_a) / (s_b - s_a) in [0, 1] (one vector of |G| n components, one
+  /// start-up per group, each segment's error test on its own block's WRMS norm), the groups
+  /// from the segments' steps in the last Jacobian pass (a pole segment that needs far more
+  /// steps than the others runs alone). Off: the batch entry points loop over the per-segment
+  /// ones.
   bool batch_segments = false;
   /// The same for integrate_sensitivities_batch (the Jacobian passes). Off: with one step
   /// sequence for all, every segment takes the steps of the most demanding one (the pole's, 4x
