@@ -61,6 +61,31 @@ target_link_libraries(afmshell PRIVATE afm_core CLI11::CLI11)
 target_compile_options(afmshell PRIVATE -Wall -Wextra)
 target_compile_definitions(afmshell PRIVATE AFM_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/validation/plot_curve.py")
 
+# Build speed, both OFF by default (a developer's build is unchanged); CI's scripts turn them on
+# (scripts/run-tests.sh, scripts/run-sanitizers.sh; measured in docs/benchmarks.md, "CI time").
+# AFM_PCH: the heavy third-party headers parsed once per target instead of once per file (one
+# PCH for afm_core, one shared by the test executables; -fPIC differs between them). Not for
+# afmshell: with gcc its files got slower (the PCH's inline code is generated in every file).
+# AFM_UNITY_BUILD: afm_core's files compiled in batches (CMake UNITY_BUILD). Files kept out of
+# the batches: src/shooting/* and src/analysis/diagnose* (file-local names that clash, edited
+# elsewhere) and fem_solver.cpp (the largest file alone); a new file-local helper whose name is
+# already used file-locally in another src/ file breaks only this build: rename it or list it here.
+option(AFM_PCH "Precompile the heavy third-party headers (Eigen, nlohmann::json, Boost.Math, gtest)" OFF)
+option(AFM_UNITY_BUILD "Compile afm_core in unity batches" OFF)
+set(AFM_UNITY_BATCH_SIZE 8 CACHE STRING "Files per unity batch of afm_core (AFM_UNITY_BUILD)")
+set(AFM_PCH_HEADERS <algorithm> <cmath> <filesystem> <fstream> <functional> <map> <memory>
+    <optional> <sstream> <string> <vector> <Eigen/Dense> <nlohmann/json.hpp>
+    <boost/math/tools/roots.hpp>)
+if(AFM_PCH)
+  target_precompile_headers(afm_core PRIVATE ${AFM_PCH_HEADERS})
+endif()
+if(AFM_UNITY_BUILD)
+  set_target_properties(afm_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${AFM_UNITY_BATCH_SIZE})
+  file(GLOB AFM_UNITY_SKIP ${CMAKE_SOURCE_DIR}/src/shooting/*.cpp ${CMAKE_SOURCE_DIR}/src/analysis/diagnose*.cpp)
+  set_source_files_properties(${AFM_UNITY_SKIP} ${CMAKE_SOURCE_DIR}/src/fem/fem_solver.cpp
+    TARGET_DIRECTORY afm_core PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
+
 # `afmshell sweep` under mpirun/srun splits the points over the ranks (src/app/sweep_mpi.*,
 # docs/sweeps.md) where MPI is found; never in the instrumented builds. Without it the sweep
 # runs on one process as before and refuses a multi-rank launch.

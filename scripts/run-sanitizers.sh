@@ -22,7 +22,8 @@ jobs=${SANITIZE_JOBS:-$(nproc)}
 # are not even built here. CI time: docs/benchmarks.md ("CI time").
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Asan \
   -DCMAKE_CXX_FLAGS_ASAN="-O1 -gline-tables-only" -DAFM_SANITIZE=ON -DAFM_FUZZ=ON \
-  -DAFM_BUILD_TESTS=ON -DAFM_BUILD_BENCH=OFF -DAFM_UNIT_TESTS_ONE_EXECUTABLE=ON >/dev/null
+  -DAFM_BUILD_TESTS=ON -DAFM_BUILD_BENCH=OFF -DAFM_UNIT_TESTS_ONE_EXECUTABLE=ON \
+  -DAFM_PCH=ON -DAFM_UNITY_BUILD=ON >/dev/null
 cmake --build "$build" -j"$jobs" --target afmshell fuzz_targets unit_tests
 t1=$(date +%s)
 

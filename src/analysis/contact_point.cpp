@@ -11,7 +11,7 @@ namespace afm::analysis {
 
 namespace {
 
-std::string num(double v) {
+std::string contact_num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
@@ -96,8 +96,8 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
     uc = r.travel_sign * (height[0] - *o.contact_height) / U;
     const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
     if (uc < *lo || uc > *hi)
-      throw std::invalid_argument("--contact-point " + num(*o.contact_height) + " m is outside the approach's heights [" +
-                                  num(std::min(height[0], height[n - 1])) + ", " + num(std::max(height[0], height[n - 1])) + "] m");
+      throw std::invalid_argument("--contact-point " + contact_num(*o.contact_height) + " m is outside the approach's heights [" +
+                                  contact_num(std::min(height[0], height[n - 1])) + ", " + contact_num(std::max(height[0], height[n - 1])) + "] m");
     std::vector<double> xb, fb;
     for (std::size_t i = 0; i < n; ++i)
       if (x[i] < uc) xb.push_back(x[i]), fb.push_back(f[i]);
@@ -113,8 +113,8 @@ ContactResult baseline_and_contact(std::span<const double> height, std::span<con
     const std::size_t imax = static_cast<std::size_t>(std::max_element(res.begin(), res.end()) - res.begin());
     if (res[imax] < 8 * first.rms || imax < n0) {
       const bool falls = *std::min_element(res.begin(), res.end()) < -8 * first.rms;
-      throw std::invalid_argument("no contact found in the approach: the force rises " + num(res[imax] * Fs) +
-                                  " N above the first fifth's baseline (noise " + num(first.rms * Fs) + " N)" +
+      throw std::invalid_argument("no contact found in the approach: the force rises " + contact_num(res[imax] * Fs) +
+                                  " N above the first fifth's baseline (noise " + contact_num(first.rms * Fs) + " N)" +
                                   (falls ? "; it falls instead, is the deflection's sign flipped?" : "") +
                                   "; give the contact point with --contact-point");
     }

@@ -463,7 +463,7 @@ CurveComparison compare_curves(const SampledCurve& a, const SampledCurve& b, dou
 }
 
 namespace {
-nlohmann::json opt(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); }
+nlohmann::json compare_opt(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); }
 } // namespace
 
 nlohmann::json to_json(const CurveComparison& c) {
@@ -483,12 +483,12 @@ nlohmann::json to_json(const CurveComparison& c) {
   j["max_abs_dF_N"] = c.max_df;
   j["max_dF_rel"] = c.max_df_rel;
   j["max_dF_at_delta_c_m"] = c.max_df_at;
-  j["parting_delta_c_m"] = opt(c.parting_delta_c);
-  j["buckling"] = {{"a_delta_c_m", c.buckling_known_a ? opt(c.buckling_a) : nlohmann::json("unknown")},
-                   {"b_delta_c_m", c.buckling_known_b ? opt(c.buckling_b) : nlohmann::json("unknown")},
+  j["parting_delta_c_m"] = compare_opt(c.parting_delta_c);
+  j["buckling"] = {{"a_delta_c_m", c.buckling_known_a ? compare_opt(c.buckling_a) : nlohmann::json("unknown")},
+                   {"b_delta_c_m", c.buckling_known_b ? compare_opt(c.buckling_b) : nlohmann::json("unknown")},
                    {"difference_m", (c.buckling_a && c.buckling_b) ? nlohmann::json(*c.buckling_b - *c.buckling_a)
                                                                    : nlohmann::json(nullptr)}};
-  j["shape"] = {{"max_distance_m", opt(c.shape_distance)}, {"at_delta_c_m", c.shape_at_delta_c}};
+  j["shape"] = {{"max_distance_m", compare_opt(c.shape_distance)}, {"at_delta_c_m", c.shape_at_delta_c}};
   for (const auto& q : c.others)
     j["differences"][q.name] = q.available ? nlohmann::json{{"max_abs", q.max_abs}, {"unit", q.unit}, {"scale", q.scale},
                                                             {"rel", q.rel}, {"at_delta_c_m", q.at_delta_c}}

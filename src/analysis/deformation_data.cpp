@@ -9,7 +9,7 @@ namespace {
 
 using io::detail::Quantity;
 
-char separator_of(std::string_view line) {
+char data_separator_of(std::string_view line) {
   if (line.find('\t') != std::string_view::npos) return '\t';
   if (line.find(';') != std::string_view::npos) return ';';
   return ',';
@@ -41,7 +41,7 @@ std::optional<DeformationData> try_two_column(const std::filesystem::path& path)
   }
   if (first == t.lines.size()) return std::nullopt;
   const std::string_view head = io::detail::trim(t.lines[first]);
-  const char sep = separator_of(head);
+  const char sep = data_separator_of(head);
   const auto cells = io::detail::split(head, sep);
   if (cells.size() != 2) return std::nullopt;
   DeformationData d;

@@ -107,7 +107,7 @@ struct UnitDef {
   double si;
 };
 
-constexpr UnitDef kUnits[] = {
+constexpr UnitDef kSuffixUnits[] = {
     {"m", Quantity::Length, 1.0},     {"mm", Quantity::Length, 1e-3}, {"um", Quantity::Length, 1e-6},
     {"µm", Quantity::Length, 1e-6},   {"μm", Quantity::Length, 1e-6}, {"nm", Quantity::Length, 1e-9},
     {"pm", Quantity::Length, 1e-12},  {"N", Quantity::Force, 1.0},    {"mN", Quantity::Force, 1e-3},
@@ -116,8 +116,8 @@ constexpr UnitDef kUnits[] = {
     {"us", Quantity::Time, 1e-6},     {"V", Quantity::Voltage, 1.0},  {"mV", Quantity::Voltage, 1e-3},
 };
 
-const UnitDef* find_unit(std::string_view sym) {
-  for (const auto& u : kUnits)
+const UnitDef* find_suffix_unit(std::string_view sym) {
+  for (const auto& u : kSuffixUnits)
     if (u.symbol == sym) return &u;
   return nullptr;
 }
@@ -142,7 +142,7 @@ std::string normalise_name(std::string_view s) {
 UnitSuffix split_unit(std::string_view header) {
   const std::string_view h = trim(header);
   auto make = [&](std::string_view name, std::string_view sym) {
-    if (const UnitDef* u = find_unit(trim(sym))) return UnitSuffix{normalise_name(name), std::string(trim(sym)), u->quantity, u->si};
+    if (const UnitDef* u = find_suffix_unit(trim(sym))) return UnitSuffix{normalise_name(name), std::string(trim(sym)), u->quantity, u->si};
     return UnitSuffix{normalise_name(h), "", Quantity::None, 1.0};
   };
   if (!h.empty() && (h.back() == ')' || h.back() == ']')) {

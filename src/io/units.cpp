@@ -56,7 +56,7 @@ std::string_view si_name(Dimension d) {
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 bool is_operator(char c) { return c == '*' || c == '/' || c == '^'; }
 
-std::string_view trim(std::string_view s) {
+std::string_view trim_view(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
   return s;
@@ -132,7 +132,7 @@ std::string accepted_units(Dimension d) {
 }
 
 double parse_quantity(std::string_view text, Dimension expected, std::string_view key) {
-  std::string_view rest = trim(text);
+  std::string_view rest = trim_view(text);
   if (rest.empty()) fail(key, text, "empty value", expected);
   if (rest.front() == '+') rest.remove_prefix(1);
   double number = 0.0;
@@ -140,7 +140,7 @@ double parse_quantity(std::string_view text, Dimension expected, std::string_vie
   if (ec == std::errc::invalid_argument) fail(key, text, "does not start with a number", expected);
   if (ec == std::errc::result_out_of_range || !std::isfinite(number))
     fail(key, text, "the number is not a finite double", expected);
-  const std::string_view written = trim(rest.substr(end - rest.data()));
+  const std::string_view written = trim_view(rest.substr(end - rest.data()));
   if (written.empty()) return number;
   const std::string symbol = unit_symbol(written);
   const Unit* unit = find_unit(symbol);

@@ -11,11 +11,11 @@
 namespace afm::sim {
 namespace {
 
-bool polymer_form(const model::Case& c) { return c.shell.youngs_modulus && c.shell.thickness; }
+bool sweep_polymer_form(const model::Case& c) { return c.shell.youngs_modulus && c.shell.thickness; }
 
 /// chi [N/m] as make_model takes it (chi = E h in the polymer form).
 double chi_of(const model::Case& c) {
-  if (polymer_form(c)) return *c.shell.youngs_modulus * *c.shell.thickness;
+  if (sweep_polymer_form(c)) return *c.shell.youngs_modulus * *c.shell.thickness;
   if (c.shell.area_dilatation_modulus) return *c.shell.area_dilatation_modulus;
   throw std::invalid_argument("case " + c.name +
                               ": [shell] needs youngs_modulus + thickness, or area_dilatation_modulus + bending_modulus");
@@ -61,7 +61,7 @@ std::string sweep_group_list() {
 
 std::vector<std::string> group_inputs(const model::Case& c, std::string_view group) {
   const std::string g(find_group(group).name);
-  if (g == "kb_hat") return polymer_form(c) ? std::vector<std::string>{"thickness", "youngs_modulus"}
+  if (g == "kb_hat") return sweep_polymer_form(c) ? std::vector<std::string>{"thickness", "youngs_modulus"}
                                             : std::vector<std::string>{"bending_modulus"};
   if (g == "PA_hat") return {"ambient_pressure"};
   if (g == "gamma_hat") return {"surface_tension"};
@@ -74,7 +74,7 @@ std::string group_statement(const model::Case& c, std::string_view group) {
   const std::string g(find_group(group).name);
   const std::string held = "chi = " + g4(chi_of(c)) + " N/m, R0 = " + g4(c.shell.radius) + " m held";
   if (g == "kb_hat")
-    return polymer_form(c) ? "kb_hat -> thickness = R0 sqrt(12 (1 - nu^2) kb_hat) (eqn 10 inverted, nu = " +
+    return sweep_polymer_form(c) ? "kb_hat -> thickness = R0 sqrt(12 (1 - nu^2) kb_hat) (eqn 10 inverted, nu = " +
                                  g4(c.shell.poisson_ratio) + ") and youngs_modulus = chi / thickness (polymer form; " +
                                  held + ")"
                            : "kb_hat -> bending_modulus = kb_hat chi R0^2 (lipid form; " + held + ")";
@@ -98,7 +98,7 @@ void set_group(model::Case& c, std::string_view group, double value) {
   if (g == "A_hat" && !(value < 0)) bad("must be < 0 (repulsive, eqn 2)");
   const double chi = chi_of(c), R0 = c.shell.radius;
   if (g == "kb_hat") {
-    if (polymer_form(c)) {
+    if (sweep_polymer_form(c)) {
       const double h = R0 * model::asymptotes::thickness_from_kb_hat(value, c.shell.poisson_ratio);
       set_key(c, "thickness", h);
       set_key(c, "youngs_modulus", chi / h);

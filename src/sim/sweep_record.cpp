@@ -28,8 +28,8 @@ std::string exact(double v) {
   return b;
 }
 
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-std::optional<double> opt(const nlohmann::json& j) {
+nlohmann::json record_opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+std::optional<double> record_opt(const nlohmann::json& j) {
   return j.is_number() ? std::optional<double>(j.get<double>()) : std::nullopt;
 }
 
@@ -68,8 +68,8 @@ nlohmann::json record_json(const SweepSpec& s, const PointRecord& r) {
           {"status", r.status},
           {"reason", io::finite_text(r.reason)},
           {"seconds", r.seconds},
-          {"buckling_delta_c_m", opt(r.buckling_delta_c_m)},
-          {"buckling_force_N", opt(r.buckling_force_N)},
+          {"buckling_delta_c_m", record_opt(r.buckling_delta_c_m)},
+          {"buckling_force_N", record_opt(r.buckling_force_N)},
           {"delta_c_m", r.delta_c_m},
           {"force_N", r.force_N},
           {"approach_delta_c_m", r.approach_delta_c_m},
@@ -100,8 +100,8 @@ std::optional<PointRecord> read_point(const SweepSpec& s, std::size_t index) {
     r.status = j.at("status").get<std::string>();
     r.reason = j.at("reason").get<std::string>();
     r.seconds = j.at("seconds").get<double>();
-    r.buckling_delta_c_m = opt(j.at("buckling_delta_c_m"));
-    r.buckling_force_N = opt(j.at("buckling_force_N"));
+    r.buckling_delta_c_m = record_opt(j.at("buckling_delta_c_m"));
+    r.buckling_force_N = record_opt(j.at("buckling_force_N"));
     r.delta_c_m = j.at("delta_c_m").get<std::vector<double>>();
     r.force_N = j.at("force_N").get<std::vector<double>>();
     r.approach_delta_c_m = j.at("approach_delta_c_m").get<std::vector<double>>();

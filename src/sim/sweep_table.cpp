@@ -16,12 +16,12 @@
 namespace afm::sim {
 namespace {
 
-std::string num(double v) {
+std::string table_num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
 }
-std::string num(const std::optional<double>& v) { return v ? num(*v) : ""; }
+std::string table_num(const std::optional<double>& v) { return v ? table_num(*v) : ""; }
 
 std::string quoted(const std::string& text) {
   std::string out = "\"";
@@ -89,15 +89,15 @@ std::vector<std::string> sweep_header(const SweepSpec& s) {
 
 std::vector<std::string> sweep_row(const SweepSpec& s, const PointRecord& r) {
   std::vector<std::string> row{std::to_string(r.index)};
-  for (double v : r.values) row.push_back(num(v));
+  for (double v : r.values) row.push_back(table_num(v));
   const model::Case c = point_case(s.base, s.grid, r.index);
   for (const SweepAxis& a : s.grid.axes)
     if (a.group)
-      for (const std::string& k : solved_columns(s.base, a)) row.push_back(num(get_key(c, k)));
+      for (const std::string& k : solved_columns(s.base, a)) row.push_back(table_num(get_key(c, k)));
   const std::optional<model::Model> m = point_model(c);
   for (auto g : {&model::Groups::kb_hat, &model::Groups::PA_hat, &model::Groups::W0_hat, &model::Groups::gamma_hat,
                  &model::Groups::dA_hat})
-    row.push_back(m ? num(m->groups.*g) : "");
+    row.push_back(m ? table_num(m->groups.*g) : "");
   row.push_back(r.status);
   row.push_back(quoted(io::finite_text(r.reason)));
   row.push_back(std::to_string(r.delta_c_m.size()));
@@ -107,21 +107,21 @@ std::vector<std::string> sweep_row(const SweepSpec& s, const PointRecord& r) {
   curve.force_N = r.force_N;
   curve.approach_delta_c_m = r.approach_delta_c_m;
   curve.approach_force_N = r.approach_force_N;
-  row.push_back(r.delta_c_m.empty() ? "" : num(*std::max_element(r.delta_c_m.begin(), r.delta_c_m.end())));
-  row.push_back(r.delta_c_m.empty() ? "" : num(curve.monotone_end_m()));
-  row.push_back(num(r.buckling_delta_c_m));
-  row.push_back(num(r.buckling_force_N));
+  row.push_back(r.delta_c_m.empty() ? "" : table_num(*std::max_element(r.delta_c_m.begin(), r.delta_c_m.end())));
+  row.push_back(r.delta_c_m.empty() ? "" : table_num(curve.monotone_end_m()));
+  row.push_back(table_num(r.buckling_delta_c_m));
+  row.push_back(table_num(r.buckling_force_N));
   const Regime g = m ? classify_regime(r.delta_c_m, r.force_N, r.buckling_delta_c_m, *m) : Regime{};
   row.push_back(g.sequence);
-  row.push_back(num(g.exponent_end));
-  row.push_back(num(g.fluid_share));
-  row.push_back(num(g.linear_slope));
-  row.push_back(num(g.linear_end));
+  row.push_back(table_num(g.exponent_end));
+  row.push_back(table_num(g.fluid_share));
+  row.push_back(table_num(g.linear_slope));
+  row.push_back(table_num(g.linear_end));
   // eqn (13b): dF^/dDelta_C^ = 4 sqrt(Y^ kb^), and F / Delta_C = chi F^ / Delta_C^
-  row.push_back(m ? num(model::asymptotes::reissner_slope_13b(m->groups.kb_hat, m->law.small_strain_youngs()) *
+  row.push_back(m ? table_num(model::asymptotes::reissner_slope_13b(m->groups.kb_hat, m->law.small_strain_youngs()) *
                         m->scales.tension)
                   : "");
-  for (double d : s.at_m) row.push_back(num(curve.force_at(d)));
+  for (double d : s.at_m) row.push_back(table_num(curve.force_at(d)));
   return row;
 }
 
