@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# The same configuration as scripts/run-tests.sh, so that running both compiles afm_core once.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAFM_PCH=ON -DAFM_UNITY_BUILD=ON
 cmake --build build -j"$(nproc)" --target afmshell
 # The Python module too where pybind11 was found (docs/python.md), so `import afmshell` works
 # after this script as after the tests' build.
