@@ -60,12 +60,12 @@ TEST(BatchSegments, SameEndStatesAndPropagatorsAsOneAfterTheOther) {
   std::vector<Eigen::MatrixXd> Phis, Phib;
   const shooting::SegmentResult rs = one_by_one->integrate_states_batch(sys, spans, y0, ys);
   ASSERT_EQ(rs.status, 0);
-  // all segments in one group (no Jacobian pass yet to group them by their steps)
+  ASSERT_EQ(one_by_one->integrate_sensitivities_batch(sys, spans, y0, ys_sens, Phis).status, 0);
+  ASSERT_EQ(batched->integrate_sensitivities_batch(sys, spans, y0, yb_sens, Phib).status, 0);
+  // after a batched Jacobian pass, all segments in one group
   const shooting::SegmentResult rb = batched->integrate_states_batch(sys, spans, y0, yb);
   ASSERT_EQ(rb.status, 0) << rb.message;
   EXPECT_LT(rb.steps, rs.steps);
-  ASSERT_EQ(one_by_one->integrate_sensitivities_batch(sys, spans, y0, ys_sens, Phis).status, 0);
-  ASSERT_EQ(batched->integrate_sensitivities_batch(sys, spans, y0, yb_sens, Phib).status, 0);
   // and against a reference at 1e-13: the batch, whose steps serve its most demanding
   // segment, is no less accurate than the segments alone (measured 1.8e-9 against 4.2e-8)
   shooting::IntegratorSettings ref_set;
@@ -96,6 +96,9 @@ TEST(BatchSegments, SameEndStatesAndPropagatorsAsOneAfterTheOther) {
   auto grouped = shooting::make_cvodes_integrator(is);
   std::vector<Eigen::VectorXd> yg, yg_sens;
   std::vector<Eigen::MatrixXd> Phig;
+  // before any Jacobian pass: grouped by the steps of the segments alone
+  ASSERT_EQ(grouped->integrate_states_batch(sys, spans, y0, yg).status, 0);
+  EXPECT_NE(yg, ys);
   const shooting::SegmentResult rj = grouped->integrate_sensitivities_batch(sys, spans, y0, yg_sens, Phig);
   ASSERT_EQ(rj.status, 0);
   EXPECT_EQ(Phig, Phis);
@@ -123,8 +126,8 @@ TEST(BatchSegments, ShootingResidualAndJacobianAsOneAfterTheOther) {
     ASSERT_EQ(solver.residual(c, u, Fs, nullptr), 0);
     ASSERT_EQ(solver.residual(c, u, Fjs, &Js), 0);
     solver.set_batch_segments(true, true);
-    ASSERT_EQ(solver.residual(c, u, Fb, nullptr), 0);
     ASSERT_EQ(solver.residual(c, u, Fjb, &Jb), 0);
+    ASSERT_EQ(solver.residual(c, u, Fb, nullptr), 0); // grouped after the Jacobian pass
     // measured (symmetric / pole to pole): F 1.7e-8 / 5.4e-8 of |F|, F of the Jacobian pass
     // 3.3e-9 / 6.0e-9, J 3.1e-9 / 9.7e-9 of max |J|
     const double scale_F = std::max(1.0, Fs.cwiseAbs().maxCoeff());

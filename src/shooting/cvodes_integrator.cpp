@@ -517,8 +517,11 @@ class CvodesIntegrator final : public SegmentIntegrator {
                                               std::vector<Eigen::VectorXd>& y_end,
                                               std::vector<Eigen::MatrixXd>& Phi) override {
     if (settings_.batch_sensitivities && settings_.sensitivity_method == Multistep::Adams &&
-        !settings_.augmented_sensitivities && !spans.empty())
-      return combined_sensitivities(p, spans, y0, y_end, Phi);
+        !settings_.augmented_sensitivities && !spans.empty()) {
+      const SegmentResult r = combined_sensitivities(p, spans, y0, y_end, Phi);
+      if (r.status == 0) set_groups({all_segments(spans.size())}, spans.size()); // no steps of each
+      return r;
+    }
     // one segment after the other; their steps set the residual passes' groups
     y_end.resize(spans.size());
     Phi.resize(spans.size());
@@ -534,24 +537,45 @@ class CvodesIntegrator final : public SegmentIntegrator {
       }
       steps[i] = r.steps;
     }
-    if (settings_.batch_segments) {
-      groups_ = step_groups(steps, kStepCostRatio);
-      groups_size_ = spans.size();
-    }
+    set_groups(step_groups(steps, kStepCostRatio), spans.size());
     return total;
   }
 
  private:
-  /// A residual pass in groups (step_groups of the segments' steps in the last Jacobian pass,
-  /// which integrates them alone; before the first one, all segments in one group).
+  static std::vector<size_t> all_segments(size_t N) {
+    std::vector<size_t> g(N);
+    for (size_t i = 0; i < N; ++i) g[i] = i;
+    return g;
+  }
+  void set_groups(std::vector<std::vector<size_t>> g, size_t N) {
+    groups_ = std::move(g);
+    groups_size_ = N;
+  }
+  /// A residual pass in groups: step_groups of the segments' steps in the last Jacobian pass,
+  /// which integrates them alone (all in one group after a batched Jacobian pass). Before a
+  /// solver's first Jacobian pass, its first residual pass runs the segments alone to count their
+  /// steps and is then repeated in the groups they give, so that every residual pass is a grouped
+  /// one: a pass alone is ~20x less accurate, and a solver that only evaluates residuals (the
+  /// perturbed models of sim::curve_derivatives, whose residuals are differenced) must not mix
+  /// the two, nor be slowed by a pole segment that needs 30x the others' steps in one group.
   template <class Alone, class Together>
   SegmentResult grouped(size_t N, Alone alone, Together together) {
-    if (groups_size_ != N) {
-      groups_.assign(1, std::vector<size_t>(N));
-      for (size_t i = 0; i < N; ++i) groups_[0][i] = i;
-      groups_size_ = N;
-    }
     SegmentResult total;
+    if (groups_size_ != N) {
+      std::vector<long> steps(N);
+      for (size_t i = 0; i < N; ++i) {
+        SegmentResult r = alone(i);
+        total.steps += r.steps;
+        if (r.status != 0) {
+          r.segment = static_cast<int>(i);
+          r.steps = total.steps;
+          return r;
+        }
+        steps[i] = r.steps;
+      }
+      set_groups(step_groups(steps, kStepCostRatio), N);
+      if (groups_.size() == N) return total; // every segment alone: that was the pass
+    }
     for (const auto& g : groups_) {
       SegmentResult r = g.size() == 1 ? alone(g[0]) : together(g);
       total.steps += r.steps;
