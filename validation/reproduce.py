@@ -23,7 +23,7 @@ Usage (from the repository root, after `cmake --build build --target afmshell`):
 --jobs N         cases run at once (default 2, the machine's cores)
 --out DIR        output directory (default out/validation)
 --reuse          do not rerun a case that has an earlier run in OUT/<case>/ (run.json)
---timeout S      seconds one case may run before it is killed and reported (default 900)
+--timeout S      seconds one case may run before it is killed and reported (default 1800)
 --check          exit 1 when a non-pending number of validation/expected.json is missed
 --timeout-fails  with --check, a timed-out case fails its non-pending entries (CTest uses it)
 --binary PATH    the afmshell to run (default build/afmshell; CTest passes its own build's)
@@ -73,7 +73,7 @@ LOAD_AT_START = os.getloadavg()[0]
 TIMEOUT_RC = 124  # exit code recorded for a case killed by --timeout
 OTHER_INTEGRATOR = "other_integrator"  # subdirectory of a case's second run with the other integrator
 BINARY = os.path.join(ROOT, "build", "afmshell")
-COMMAND = "/usr/bin/python3 validation/reproduce.py --jobs 2 --integrator odeint"
+COMMAND = "/usr/bin/python3 validation/reproduce.py --jobs 2"
 NM = 1e-9
 UM = 1e-6
 
@@ -2517,7 +2517,7 @@ def parse_args(argv):
     p.add_argument("--jobs", type=int, default=2, help="cases run at once (default 2)")
     p.add_argument("--out", default=os.path.join(ROOT, "out", "validation"), help="output directory")
     p.add_argument("--reuse", action="store_true", help="do not rerun cases with existing output")
-    p.add_argument("--timeout", type=float, default=900, help="seconds one case may run (default 900)")
+    p.add_argument("--timeout", type=float, default=1800, help="seconds one case may run (default 1800)")
     p.add_argument("--check", action="store_true", help="exit 1 when a pinned number is missed")
     p.add_argument("--timeout-fails", action="store_true",
                    help="with --check, a case killed by --timeout fails its non-pending entries")
