@@ -525,18 +525,11 @@ class CvodesIntegrator final : public SegmentIntegrator {
     // one segment after the other; their steps set the residual passes' groups
     y_end.resize(spans.size());
     Phi.resize(spans.size());
-    std::vector<long> steps(spans.size());
-    SegmentResult total;
-    for (size_t i = 0; i < spans.size(); ++i) {
-      SegmentResult r = integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
-      total.steps += r.steps;
-      if (r.status != 0) {
-        r.segment = static_cast<int>(i);
-        r.steps = total.steps;
-        return r;
-      }
-      steps[i] = r.steps;
-    }
+    std::vector<long> steps;
+    const SegmentResult total = one_after_another(spans.size(), [&](size_t i) {
+      return integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
+    }, &steps);
+    if (total.status != 0) return total;
     set_groups(step_groups(steps, kStepCostRatio), spans.size());
     return total;
   }
@@ -562,17 +555,9 @@ class CvodesIntegrator final : public SegmentIntegrator {
   SegmentResult grouped(size_t N, Alone alone, Together together) {
     SegmentResult total;
     if (groups_size_ != N) {
-      std::vector<long> steps(N);
-      for (size_t i = 0; i < N; ++i) {
-        SegmentResult r = alone(i);
-        total.steps += r.steps;
-        if (r.status != 0) {
-          r.segment = static_cast<int>(i);
-          r.steps = total.steps;
-          return r;
-        }
-        steps[i] = r.steps;
-      }
+      std::vector<long> steps;
+      total = one_after_another(N, alone, &steps);
+      if (total.status != 0) return total;
       set_groups(step_groups(steps, kStepCostRatio), N);
       if (groups_.size() == N) return total; // every segment alone: that was the pass
     }

@@ -14,17 +14,9 @@ SegmentResult SegmentIntegrator::integrate_states_batch(const SegmentProblem& p,
                                                         const std::vector<Eigen::VectorXd>& y0,
                                                         std::vector<Eigen::VectorXd>& y_end) {
   y_end.resize(spans.size());
-  SegmentResult total;
-  for (size_t i = 0; i < spans.size(); ++i) {
-    SegmentResult r = integrate_state(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i]);
-    total.steps += r.steps;
-    if (r.status != 0) {
-      r.segment = static_cast<int>(i);
-      r.steps = total.steps;
-      return r;
-    }
-  }
-  return total;
+  return one_after_another(spans.size(), [&](size_t i) {
+    return integrate_state(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i]);
+  });
 }
 
 SegmentResult SegmentIntegrator::integrate_sensitivities_batch(const SegmentProblem& p,
@@ -34,17 +26,9 @@ SegmentResult SegmentIntegrator::integrate_sensitivities_batch(const SegmentProb
                                                                std::vector<Eigen::MatrixXd>& Phi) {
   y_end.resize(spans.size());
   Phi.resize(spans.size());
-  SegmentResult total;
-  for (size_t i = 0; i < spans.size(); ++i) {
-    SegmentResult r = integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
-    total.steps += r.steps;
-    if (r.status != 0) {
-      r.segment = static_cast<int>(i);
-      r.steps = total.steps;
-      return r;
-    }
-  }
-  return total;
+  return one_after_another(spans.size(), [&](size_t i) {
+    return integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
+  });
 }
 
 } // namespace afm::shooting

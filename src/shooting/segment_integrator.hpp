@@ -67,6 +67,26 @@ struct SegmentResult {
   int segment = -1;          ///< batch: the segment that failed (-1: none, or not known)
 };
 
+/// Runs one(i) -> SegmentResult for the segments i = 0..N-1 one after the other, summing their
+/// steps (and keeping each segment's in *steps when given); the first failure ends the pass,
+/// naming its segment, with the steps taken so far.
+template <class One>
+SegmentResult one_after_another(size_t N, One&& one, std::vector<long>* steps = nullptr) {
+  SegmentResult total;
+  if (steps) steps->assign(N, 0);
+  for (size_t i = 0; i < N; ++i) {
+    SegmentResult r = one(i);
+    total.steps += r.steps;
+    if (r.status != 0) {
+      r.segment = static_cast<int>(i);
+      r.steps = total.steps;
+      return r;
+    }
+    if (steps) (*steps)[i] = r.steps;
+  }
+  return total;
+}
+
 class SegmentIntegrator {
  public:
   virtual ~SegmentIntegrator() = default;
