@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "analysis/diagnose.hpp"
@@ -181,6 +182,34 @@ TEST(DiagnoseNoise, PooledEstimateIsUnbiasedOnASmoothGap) {
   EXPECT_NEAR(mean, 0.1, 0.004);
   const analysis::NoiseEstimate few = analysis::pooled_noise({1.0}, {0.0, 1.0}, {0.0, 0.0});
   EXPECT_FALSE(few.sigma);
+}
+
+// The start scan (method step 6) on a sum of squares with its minimum at the third of seven
+// values: it stops at the first value that fits clearly worse (the fourth), so the stronger
+// ones, whose curves grind in a real solver, are never solved; a minimum at the last value, or
+// values that cannot be had, do not stop it early.
+TEST(DiagnoseScan, StopsAtTheFirstClearlyWorseValueAndNotBefore) {
+  const std::vector<double> values{1, 2, 3, 4, 5, 6, 7};
+  std::vector<double> asked;
+  auto bowl = [&](double v) { asked.push_back(v); return 100.0 + 1e4 * (v - 3) * (v - 3); };
+  analysis::ScanResult r = analysis::scan_weakest_first(values, bowl, 4.0, 100.0);
+  EXPECT_EQ(r.best, 2u);
+  EXPECT_DOUBLE_EQ(r.rss, 100.0);
+  EXPECT_EQ(r.tried, 4u);
+  EXPECT_EQ(asked.back(), 4.0);
+  // a gentle rise (within 4x and 100 of the best) goes on
+  r = analysis::scan_weakest_first(values, [](double v) { return 100.0 + 10 * (v - 3) * (v - 3); }, 4.0, 100.0);
+  EXPECT_EQ(r.tried, 7u);
+  EXPECT_EQ(r.best, 2u);
+  // falling all the way: every value, the last the best
+  r = analysis::scan_weakest_first(values, [](double v) { return 1000.0 / v; }, 4.0, 100.0);
+  EXPECT_EQ(r.tried, 7u);
+  EXPECT_EQ(r.best, 6u);
+  // failures before any finite value do not stop it; one after the best does
+  const double inf = std::numeric_limits<double>::infinity();
+  r = analysis::scan_weakest_first(values, [&](double v) { return v < 3 ? inf : (v == 3 ? 50.0 : inf); }, 4.0, 100.0);
+  EXPECT_EQ(r.best, 2u);
+  EXPECT_EQ(r.tried, 4u);
 }
 
 TEST(DiagnoseNoise, LackOfFitIsUniformOnWhiteNoiseAndSmallOnATrend) {

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
@@ -46,6 +48,7 @@ public:
     if (!hit) {
       hit = std::make_shared<const sim::SimulatedCurve>(inner_(raw));
       std::lock_guard<std::mutex> lock(mutex_);
+      if (trace_) trace_curve_of(raw, sig, *hit);
       cache_.emplace_back(sig, hit);
       if (cache_.size() > 24) cache_.erase(cache_.begin());
     }
@@ -70,7 +73,30 @@ public:
   }
 
 private:
+  /// AFM_TRACE_CURVES=1: one line on stderr per new curve (solves, seconds, its end, the keys
+  /// that differ from the first curve's), to see where a diagnosis spends its time.
+  void trace_curve_of(const model::Case& raw, const std::vector<double>& sig, const sim::SimulatedCurve& s) {
+    if (first_sig_.empty()) first_sig_ = sig;
+    std::string keys;
+    std::size_t i = 2;
+    for (const sim::CaseKey& k : sim::case_keys()) {
+      if (!sim::key_applies(raw, k.name)) continue;
+      if (i < sig.size() && (i >= first_sig_.size() || sig[i] != first_sig_[i])) {
+        char b[96];
+        std::snprintf(b, sizeof b, " %s=%.6g", k.name.c_str(), sig[i]);
+        keys += b;
+      }
+      ++i;
+    }
+    std::fprintf(stderr, "[curve %zu] %d solves (%d failed), %.2f s, %s%s;%s\n", ++traced_, s.curve.solves,
+                 s.curve.failed_solves, s.seconds, s.complete ? "complete" : "stopped: ", s.complete ? "" : s.reason.c_str(),
+                 keys.c_str());
+  }
+
   CurveFn inner_;
+  bool trace_ = std::getenv("AFM_TRACE_CURVES") != nullptr;
+  std::vector<double> first_sig_;
+  std::size_t traced_ = 0;
   std::mutex mutex_;
   std::vector<std::pair<std::vector<double>, std::shared_ptr<const sim::SimulatedCurve>>> cache_;
 };
@@ -101,6 +127,7 @@ struct Candidate {
   /// starts from the one with the smallest sum of squares (with the base keys at the base fit).
   /// A physical effect's chi^2 is far from quadratic over its range (a prestress of 0.3 % on a
   /// polymer shell is a 55-sigma change), and from a single start the LM stalls on the way.
+  /// Ordered from the weakest effect to the strongest (the scan stops where the fit turns worse).
   std::vector<double> scan;
 };
 
@@ -150,7 +177,7 @@ std::vector<Candidate> candidates(const model::Case& c, const DiagnoseOptions& o
       k.scan = {0.1 * own, 0.3 * own, own, 3 * own, 10 * own};
     } else if (k.effect == "plastic_bending") {
       k.start = {{"yield_stress", 5e7}};
-      k.scan = {1e7, 2.5e7, 5e7, 1e8, 2.5e8};
+      k.scan = {2.5e8, 1e8, 5e7, 2.5e7, 1e7}; // weakest first: a lower yield stress is a stronger effect
     }
     else {
       for (const model::EffectParameter& p : e.parameters) {
@@ -508,29 +535,33 @@ Diagnosis diagnose(const DeformationData& data, const model::Case& c0, const Dia
       const model::Case* best_base = &ck;
       model::Case claimed = ck;
       for (const std::string& key : base_keys) sim::set_key(claimed, key, sim::get_key(c0, key));
-      for (const model::Case* base : {&ck, &claimed})
-      for (double v : k.scan) {
-        model::Case cs = *base;
-        sim::set_key(cs, k.start.front().first, v);
-        double rss = 0;
-        try {
-          const sim::SimulatedCurve sc = (*measured)(cs);
-          for (std::size_t i = 0; i < data.delta_c.size() && std::isfinite(rss); ++i) {
-            if (!d.base.fitted_row[i]) continue;
-            const auto f = model_at(sc, data.delta_c[i]);
-            rss = f ? rss + (data.force[i] - *f) * (data.force[i] - *f) : std::numeric_limits<double>::infinity();
+      std::size_t tried = 0;
+      for (const model::Case* base : {&ck, &claimed}) {
+        const ScanResult sr = scan_weakest_first(k.scan, [&](double v) {
+          model::Case cs = *base;
+          sim::set_key(cs, k.start.front().first, v);
+          double rss = 0;
+          try {
+            const sim::SimulatedCurve sc = (*measured)(cs);
+            for (std::size_t i = 0; i < data.delta_c.size() && std::isfinite(rss); ++i) {
+              if (!d.base.fitted_row[i]) continue;
+              const auto f = model_at(sc, data.delta_c[i]);
+              rss = f ? rss + (data.force[i] - *f) * (data.force[i] - *f) : std::numeric_limits<double>::infinity();
+            }
+          } catch (const std::exception&) {
+            rss = std::numeric_limits<double>::infinity();
           }
-        } catch (const std::exception&) {
-          rss = std::numeric_limits<double>::infinity();
-        }
-        if (rss < best_rss) best_rss = rss, best = v, best_base = base;
+          return rss;
+        }, 4.0, 100 * s2);
+        tried += sr.tried;
+        if (sr.rss < best_rss) best_rss = sr.rss, best = k.scan[sr.best], best_base = base;
       }
       if (best_base != &ck) ck = claimed;
       sim::set_key(ck, k.start.front().first, best);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s: started at %s = %.6g with the %s base keys, the best of %zu values across its range",
                     k.effect.c_str(), k.start.front().first.c_str(), best, best_base == &ck ? "fitted" : "case's",
-                    2 * k.scan.size());
+                    tried);
       notes.push_back(buf);
     }
     FitResult fr;

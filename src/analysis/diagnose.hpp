@@ -13,6 +13,7 @@
 //                 Lambda = (rss_0 - rss_k) / sigma^2 ~ chi^2(p_k) under "no effect" (nested);
 //                 AIC/BIC from analysis::fit_statistics;
 //   verdict       "none" | an effect name | "unexplained" (rules in docs/diagnosis.md).
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -66,6 +67,18 @@ ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<d
 /// hinge_change_point(x, r / sqrt(cov_ii)).
 ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<double>& r,
                                const Eigen::MatrixXd& cov);
+
+/// A one-key scan of a candidate's start (docs/diagnosis.md, method step 6): `rss` at each of
+/// `values`, ordered from the weakest effect to the strongest, stopping at the first value whose
+/// sum of squares exceeds `factor` x the best before it and that best + `margin`; a stronger
+/// effect is taken to fit worse still. `rss` returns +inf where the curve cannot be had.
+struct ScanResult {
+  std::size_t best = 0;  ///< index into values of the smallest sum of squares
+  double rss = 0;        ///< that sum (+inf when every value failed)
+  std::size_t tried = 0; ///< values evaluated
+};
+ScanResult scan_weakest_first(const std::vector<double>& values, const std::function<double(double)>& rss,
+                              double factor, double margin);
 
 struct DiagnoseOptions {
   std::vector<std::string> free;        ///< base keys; empty: the case's form's moduli

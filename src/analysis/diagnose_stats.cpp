@@ -1,6 +1,7 @@
 // The diagnosis's statistics on residuals: the noise floor from first differences and the
 // hinge change point (analysis/diagnose.hpp, docs/diagnosis.md).
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <Eigen/Dense>
 #include <gsl/gsl_cdf.h>
@@ -129,6 +130,20 @@ ChangePoint hinge_change_point(const std::vector<double>& x, const std::vector<d
     if (den > 0) gain[std::size_t(k)] = std::pow(h.dot(w), 2) / den;
   }
   return best_hinge(x, gain);
+}
+
+ScanResult scan_weakest_first(const std::vector<double>& values, const std::function<double(double)>& rss,
+                              double factor, double margin) {
+  ScanResult r;
+  r.rss = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double s = rss(values[i]);
+    ++r.tried;
+    const bool worse = std::isfinite(r.rss) && s > factor * r.rss && s > r.rss + margin;
+    if (s < r.rss) r.rss = s, r.best = i;
+    if (worse) break;
+  }
+  return r;
 }
 
 } // namespace afm::analysis

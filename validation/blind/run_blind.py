@@ -15,6 +15,14 @@ candidates' fits are independent, so this is the verdict of a run with --exclude
 
     python3 validation/blind/run_blind.py [--afmshell build/afmshell] [--cases 60] [--seed 1]
         [--shells lipid,polymer,capsule] [--measurement-only] [--threads 2] [--work /tmp/blind]
+        [--min-size S] [--first K]
+
+--min-size S redraws an effect's parameters (at most 8 draws, the last kept) until its size
+before any refit (rms of the noise-free curve with the effect minus without, over the noise) is
+at least S: a set in which every effect is visible in the data, to score "which" apart from
+"is there anything". The generator decides it from its own FEM curves; the diagnosis is never
+consulted. --first K draws the first K cases (their FEM curves cached in --work) without
+diagnosing them, so that a run can be continued in another process.
 
 Writes validation/blind/RESULTS.md and results.json next to this script.
 """
@@ -113,6 +121,17 @@ def draw(rng, effect, shell, dmax, fmax):
     return {}
 
 
+def effect_size(mparams, d, F, base_d, base_F, top):
+    """The effect's size before any refit [N]: rms over the contact rows of (curve with the effect -
+    curve without, both noise-free); the truth's, for scoring and --min-size only."""
+    diff = []
+    for j in range(1, 81):
+        x = top * j / 80
+        xm, Fm = measured(mparams, x, interp(d, F, x))
+        diff.append(Fm - interp(base_d, base_F, xm) if xm <= base_d[-1] else Fm - interp(base_d, base_F, x))
+    return math.sqrt(sum(v * v for v in diff) / len(diff))
+
+
 def physical_case(work, i, case, effect, params):
     """The shell's case file with the physical effect switched on, written into `work`."""
     path = os.path.join(work, "case_%03d.toml" % i)
@@ -157,14 +176,27 @@ def make_case(afm, work, i, rng, args, shell, effect):
     extra = ["--elements", str(args.elements)] if args.elements else []
     d, F, approach = fem_curve(afm, case, work, shell, extra)
     dmax, fmax = d[-1], max(F)
-    params = draw(rng, effect, shell, dmax, fmax)
-    truth_case = case
-    if effect in PHYSICAL:
-        truth_case = physical_case(work, i, case, effect, params)
-        d, F, approach = fem_curve(afm, truth_case, work, "%s_%s%03d" % (shell, effect, i), extra)
-        if d[-1] < 0.95 * dmax:
-            raise RuntimeError("case %d: the FEM curve with %s stops at %.0f nm of %.0f" % (i, effect, d[-1] * 1e9, dmax * 1e9))
-    noise = rng.uniform(0.01, 0.03) * fmax
+    base_d, base_F, base_approach = d, F, approach
+    # --min-size S: redraw the effect's parameters (at most 8 draws) until its size before any
+    # refit is at least S noise levels: the effect visible in the data, whatever the base keys
+    # then absorb of it. The generator decides this from its own FEM curves; the diagnosis is
+    # not consulted. S = 0 (the default) keeps the first draw.
+    tries = 8 if args.min_size > 0 and effect != "none" else 1
+    for attempt in range(tries):
+        params = draw(rng, effect, shell, dmax, fmax)
+        noise = rng.uniform(0.01, 0.03) * fmax
+        d, F, approach = base_d, base_F, base_approach
+        if effect in PHYSICAL:
+            truth_case = physical_case(work, i, case, effect, params)
+            d, F, approach = fem_curve(afm, truth_case, work, "%s_%s%03d%s" % (
+                shell, effect, i, "_%d" % attempt if attempt else ""), extra)
+            if d[-1] < 0.95 * dmax and attempt + 1 < tries:
+                continue  # the FEM could not trace this draw to the end: another draw, counted in "draws"
+            if d[-1] < 0.95 * dmax:
+                raise RuntimeError("case %d: the FEM curve with %s stops at %.0f nm of %.0f" % (i, effect, d[-1] * 1e9, dmax * 1e9))
+        size = effect_size(params if effect in MEASUREMENT else {}, d, F, base_d, base_F, 0.95 * dmax) / noise
+        if size >= args.min_size:
+            break
     rows = []
     top = 0.95 * dmax
     mparams = params if effect in MEASUREMENT else {}
@@ -181,15 +213,6 @@ def make_case(afm, work, i, rng, args, shell, effect):
         xm, Fm = measured(mparams, x, f)
         rows.append((xm, Fm + rng.gauss(0, noise)))
     rows.sort()
-    # the effect's size before any refit: rms over the contact rows of (curve with the effect -
-    # curve without, both noise-free) / noise; the truth's, for scoring only
-    base_d, base_F, _ = fem_curve(afm, case, work, shell, extra)
-    diff = []
-    for j in range(1, 81):
-        x = top * j / 80
-        xm, Fm = measured(mparams, x, interp(d, F, x))
-        diff.append(Fm - interp(base_d, base_F, xm) if xm <= base_d[-1] else Fm - interp(base_d, base_F, x))
-    size = math.sqrt(sum(v * v for v in diff) / len(diff)) / noise
     path = os.path.join(work, "blind_%03d.csv" % i)
     with open(path, "w") as f:
         f.write("delta_c_m,force_N\n")
@@ -197,7 +220,7 @@ def make_case(afm, work, i, rng, args, shell, effect):
             f.write("%.10g,%.10g\n" % (x, y))
     # the diagnosis gets the shell's case (the claimed model), never the truth's
     return {"id": i, "shell": shell, "case": case, "effect": effect, "params": params, "noise_N": noise,
-            "fmax_N": fmax, "data": path, "effect_size": size}
+            "fmax_N": fmax, "data": path, "effect_size": size, "draws": attempt + 1}
 
 
 def diagnose(afm, work, c, args):
@@ -231,6 +254,10 @@ def main():
     ap.add_argument("--measurement-only", action="store_true",
                     help="measurement effects and candidates only (no physical effect cases, no new solves per candidate)")
     ap.add_argument("--threads", type=int, default=2, help="the diagnosis' --threads")
+    ap.add_argument("--min-size", type=float, default=0.0,
+                    help="redraw an effect's parameters (at most 8 draws) until its size before refit is at least this "
+                         "many noise levels (0: the first draw, the library's physical range as it comes)")
+    ap.add_argument("--first", type=int, default=0, help="start at this case of the plan (the earlier ones drawn, not run)")
     ap.add_argument("--work", default="/tmp/afm_blind")
     ap.add_argument("--results", action="append", default=None,
                     help="results file(s) (default validation/blind/results.json); with --report-only several are merged")
@@ -262,6 +289,8 @@ def main():
             cases.append({"id": i, "shell": shell, "effect": effect, "params": {}, "verdict": "not generated",
                           "error": str(e)[-300:], "seconds": 0, "ranking": []})
             write_results(cases, args, time.time() - t0)
+            continue
+        if i < args.first:  # drawn (its FEM curves cached in --work), so later cases draw as in a full run
             continue
         j = diagnose(args.afmshell, args.work, c, args)
         c["verdict"] = j.get("verdict")
@@ -339,6 +368,19 @@ def write_results(cases, args, secs):
                      len(insep), sum(c["verdict"] == c["effect"] for c in insep),
                      sum(c["verdict"] == "none" and c["effect"] in c.get("absorbed_by_base", []) for c in insep),
                      said, len(insep)))
+    # whether there is a gap to explain at all: the base model refitted over the whole curve
+    # against the verdict's bar (chi^2/dof 1.69, residual 1.3x the noise floor). Below it the
+    # effect is absorbed by the base keys on this curve and "none" is what the data support.
+    gap = [c for c in eff if (c.get("base_chi2_dof") or 0) > 1.69]
+    if eff:
+        L.append("- with a gap (base model refitted over the whole curve: chi^2/dof > 1.69): %d cases, top-1 %d/%d (%.0f %%), "
+                 "\"unexplained\" %d, leave-one-out \"unexplained\" %d/%d; without one (the effect absorbed by the base "
+                 "keys): %d cases, \"none\" in %d" % (
+                     len(gap), sum(c["verdict"] == c["effect"] for c in gap), len(gap),
+                     pct(sum(c["verdict"] == c["effect"] for c in gap), len(gap)),
+                     sum(c["verdict"] == "unexplained" for c in gap),
+                     sum(c.get("loo_verdict") == "unexplained" for c in gap), len(gap), len(eff) - len(gap),
+                     sum(c["verdict"] == "none" for c in eff if c not in gap)))
     big = [c for c in eff if c.get("effect_size", 0) >= 3]
     if any("effect_size" in c for c in eff):
         L.append("- effect size before any refit (rms of the noise-free curve with the effect minus without, over the "
