@@ -469,6 +469,8 @@ class CvodesIntegrator final : public SegmentIntegrator {
     if (CVodeReInit(m.mem(), s_a, m.y()) < 0 || CVodeQuadReInit(m.mem(), m.yQ()) < 0)
       return fail(res, -1, s_a, "CVODES re-initialisation failed");
     CVodeSetStopTime(m.mem(), s_b);
+    CVodeSetMaxNumSteps(m.mem(), settings_.max_steps);
+    CVodeSetMinStep(m.mem(), collapsed_step(s_a, s_b));
     states.resize(static_cast<Eigen::Index>(samples.size()), n);
     sunrealtype t = s_a;
     const double dir = s_b >= s_a ? 1.0 : -1.0;
@@ -496,7 +498,10 @@ class CvodesIntegrator final : public SegmentIntegrator {
     if (!settings_.batch_segments || settings_.state_method != Multistep::Adams || spans.empty())
       return SegmentIntegrator::integrate_states_batch(p, spans, y0, y_end);
     y_end.resize(spans.size());
-    const auto alone = [&](size_t i) { return integrate_state(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i]); };
+    const auto alone = [&](size_t i) {
+      const BudgetScope scope(span_budget_, spans[i].max_steps);
+      return integrate_state(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i]);
+    };
     const auto together = [&](const std::vector<size_t>& g) {
       std::vector<SegmentSpan> sp;
       std::vector<Eigen::VectorXd> y0g, yg;
@@ -518,19 +523,22 @@ class CvodesIntegrator final : public SegmentIntegrator {
                                               std::vector<Eigen::MatrixXd>& Phi) override {
     if (settings_.batch_sensitivities && settings_.sensitivity_method == Multistep::Adams &&
         !settings_.augmented_sensitivities && !spans.empty()) {
-      const SegmentResult r = combined_sensitivities(p, spans, y0, y_end, Phi);
-      if (r.status == 0) set_groups({all_segments(spans.size())}, spans.size()); // no steps of each
+      SegmentResult r = combined_sensitivities(p, spans, y0, y_end, Phi);
+      if (r.status == 0) {
+        set_groups({all_segments(spans.size())}, spans.size()); // no steps of each
+        r.segment_steps.assign(spans.size(), r.steps);
+      }
       return r;
     }
     // one segment after the other; their steps set the residual passes' groups
     y_end.resize(spans.size());
     Phi.resize(spans.size());
-    std::vector<long> steps;
     const SegmentResult total = one_after_another(spans.size(), [&](size_t i) {
+      const BudgetScope scope(span_budget_, spans[i].max_steps);
       return integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
-    }, &steps);
+    });
     if (total.status != 0) return total;
-    set_groups(step_groups(steps, kStepCostRatio), spans.size());
+    set_groups(step_groups(total.segment_steps, kStepCostRatio), spans.size());
     return total;
   }
 
@@ -555,20 +563,22 @@ class CvodesIntegrator final : public SegmentIntegrator {
   SegmentResult grouped(size_t N, Alone alone, Together together) {
     SegmentResult total;
     if (groups_size_ != N) {
-      std::vector<long> steps;
-      total = one_after_another(N, alone, &steps);
+      total = one_after_another(N, alone);
       if (total.status != 0) return total;
-      set_groups(step_groups(steps, kStepCostRatio), N);
+      set_groups(step_groups(total.segment_steps, kStepCostRatio), N);
       if (groups_.size() == N) return total; // every segment alone: that was the pass
     }
+    total.segment_steps.assign(N, 0);
     for (const auto& g : groups_) {
       SegmentResult r = g.size() == 1 ? alone(g[0]) : together(g);
       total.steps += r.steps;
       if (r.status != 0) {
         r.segment = g.size() == 1 ? static_cast<int>(g[0]) : r.segment >= 0 ? static_cast<int>(g[static_cast<size_t>(r.segment)]) : -1;
         r.steps = total.steps;
+        r.segment_steps.clear();
         return r;
       }
+      for (size_t i : g) total.segment_steps[i] = r.steps;
     }
     return total;
   }
@@ -642,6 +652,18 @@ class CvodesIntegrator final : public SegmentIntegrator {
   /// largest weighted local error; s_fail is in that segment's s.
   bool run_batch(CvodesMemory& m, const std::vector<SegmentSpan>& spans, SegmentResult& res) {
     CVodeSetStopTime(m.mem(), 1.0);
+    // one step sequence for all: the largest budget, and the smallest of the segments'
+    // collapse guards in tau
+    long budget = 0;
+    bool bounded = true;
+    double h_min = 1.0;
+    for (const SegmentSpan& sp : spans) {
+      if (sp.max_steps > 0) budget = std::max(budget, sp.max_steps);
+      else bounded = false;
+      h_min = std::min(h_min, collapsed_step(sp.s_a, sp.s_b) / std::abs(sp.s_b - sp.s_a));
+    }
+    CVodeSetMaxNumSteps(m.mem(), step_budget(settings_, bounded ? budget : 0));
+    CVodeSetMinStep(m.mem(), h_min);
     sunrealtype tau = 0.0;
     const int flag = CVode(m.mem(), 1.0, m.y(), &tau, CV_NORMAL);
     long steps = 0;
@@ -675,6 +697,8 @@ class CvodesIntegrator final : public SegmentIntegrator {
   /// failure, status, place and reason go into res.
   bool run_to_end(CvodesMemory& m, double s_a, double s_b, SegmentResult& res) {
     CVodeSetStopTime(m.mem(), s_b);
+    CVodeSetMaxNumSteps(m.mem(), step_budget(settings_, span_budget_));
+    CVodeSetMinStep(m.mem(), collapsed_step(s_a, s_b));
     sunrealtype t = s_a;
     const int flag = CVode(m.mem(), s_b, m.y(), &t, CV_NORMAL);
     long steps = 0;

@@ -240,7 +240,7 @@ void ShootingSolver::end_conditions(const path::Control& c, const Eigen::VectorX
 }
 
 int ShootingSolver::evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F,
-                             Eigen::MatrixXd* J, bool fresh) {
+                             Eigen::MatrixXd* J, bool fresh, bool trial) {
   F.setZero(n_);
   if (J) J->setZero(n_, n_);
   const double p = u(G_P), zcs = u(G_ZCS);
@@ -262,6 +262,8 @@ int ShootingSolver::evaluate(const path::Control& c, const Eigen::VectorXd& u, E
     Eigen::MatrixXd* ds = J ? &dstarts[ks] : nullptr;
     y0[ks] = backward ? south_state(u, ds) : start_state(u, k, ds);
     spans[ks] = {nodes_[backward ? ks + 1 : ks], nodes_[backward ? ks : ks + 1]};
+    if (trial && set_.trial_step_factor > 0.0 && jacobian_steps_.size() == static_cast<size_t>(N))
+      spans[ks].max_steps = static_cast<long>(std::ceil(set_.trial_step_factor * static_cast<double>(std::max(1L, jacobian_steps_[ks]))));
   }
   SegmentResult r;
   if (sensitivities) r = integrator_->integrate_sensitivities_batch(system_, spans, y0, y_ends, propagators_);
@@ -294,7 +296,10 @@ int ShootingSolver::evaluate(const path::Control& c, const Eigen::VectorXd& u, E
     }
     end_conditions(c, u, y_end, J ? &dend : nullptr, N_STATES * k, F, J);
   }
-  if (sensitivities) have_propagators_ = true;
+  if (sensitivities) {
+    have_propagators_ = true;
+    jacobian_steps_ = r.segment_steps;
+  }
   if (!J) pass_u_ = u;
   // Row scaling by rho, column scaling by sigma_u: the Newton variables are u / sigma_u.
   F = F.cwiseQuotient(rho_);
@@ -312,12 +317,13 @@ namespace {
 /// under the sensitivities' error control too) and the Jacobian comes with it.
 class ShootingEquations final : public NewtonSystem {
  public:
-  using Evaluate = std::function<int(const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::MatrixXd*, bool)>;
+  /// (u, F, J, fresh, trial): the residual, and with J its Jacobian; trial for Newton's residuals.
+  using Evaluate = std::function<int(const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::MatrixXd*, bool, bool)>;
   ShootingEquations(Evaluate f, const Eigen::VectorXd& sigma, const bool& cached, bool accurate)
       : f_(std::move(f)), sigma_(sigma), cached_(cached), accurate_(accurate) {}
   int residual(const Eigen::VectorXd& x, Eigen::VectorXd& F) override {
-    if (!accurate_) return f_(x.cwiseProduct(sigma_), F, nullptr, true);
-    const int st = f_(x.cwiseProduct(sigma_), F, &J_, true);
+    if (!accurate_) return f_(x.cwiseProduct(sigma_), F, nullptr, true, true);
+    const int st = f_(x.cwiseProduct(sigma_), F, &J_, true, true);
     x_ = x;
     have_J_ = st == 0;
     return st;
@@ -328,7 +334,7 @@ class ShootingEquations final : public NewtonSystem {
       return 0;
     }
     Eigen::VectorXd F;
-    return f_(x.cwiseProduct(sigma_), F, &J, fresh || accurate_);
+    return f_(x.cwiseProduct(sigma_), F, &J, fresh || accurate_, false);
   }
   bool has_cached_jacobian() const override { return cached_ && !accurate_; }
 
@@ -358,8 +364,8 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     return bad;
   }
   // An interrupt is fatal to KINSOL (< 0): the solve ends at this pass, in either mode.
-  auto evaluate_at = [&](const Eigen::VectorXd& us, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh) {
-    return interrupted() ? -1 : evaluate(c, us, F, J, fresh);
+  auto evaluate_at = [&](const Eigen::VectorXd& us, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh, bool trial) {
+    return interrupted() ? -1 : evaluate(c, us, F, J, fresh, trial);
   };
   // The fast mode first; where it fails, the accurate mode from the same guess. A residual pass
   // is accurate to its own tolerance times the growth of errors across a segment (thin shells:

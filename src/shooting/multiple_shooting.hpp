@@ -51,6 +51,16 @@ struct ShootingSettings {
   bool batch_segments = true;
   /// The Jacobian passes batched too (IntegratorSettings::batch_sensitivities): slower, off.
   bool batch_sensitivities = false;
+  /// Trial residuals (every residual Newton or its line search asks for; not the Jacobian
+  /// passes at its iterates, nor observing passes) give each segment a step budget of this many
+  /// times the steps that segment took in the solver's last Jacobian pass (at the last iterate
+  /// or converged point, so a nearby good state); more steps fail the trial recoverably and the
+  /// line search backs off. A trial state far from the curve drives the ODEs into solutions with
+  /// tensions orders of magnitude off, whose integration takes 10^2-10^3 x a good one's steps
+  /// before it reaches the end or IntegratorSettings::max_steps. Good residual passes take
+  /// 1-4 x the Jacobian pass's steps (tighter tolerance, shared steps in a group); see
+  /// docs/formulation.md, "Fail-fast trials". 0: max_steps alone.
+  double trial_step_factor = 20.0;
 };
 
 class ShootingSolver final : public path::EquilibriumSolver {
@@ -103,7 +113,9 @@ class ShootingSolver final : public path::EquilibriumSolver {
                       Eigen::RowVectorXd* dV) const;
   /// The residual (and with J the Jacobian: from fresh sensitivities, or else assembled from
   /// the kept propagators with this point's start conditions and end rows).
-  int evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh);
+  /// trial: a residual Newton asks for (its segments get the trial step budget).
+  int evaluate(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& F, Eigen::MatrixXd* J, bool fresh,
+               bool trial = false);
   /// One observing pass: the states at the samples, and the quadratures as (weight, value)
   /// nodes summed in order (the segments' integrals with weight 1, then the polar caps).
   struct Pass {
@@ -130,6 +142,7 @@ class ShootingSolver final : public path::EquilibriumSolver {
   IntegratorSettings integrator_settings() const;
   std::unique_ptr<SegmentIntegrator> integrator_;
   std::vector<Eigen::MatrixXd> propagators_;    ///< per segment, from the last Jacobian pass
+  std::vector<long> jacobian_steps_;            ///< per segment, in the last Jacobian pass
   bool have_propagators_ = false;
   Eigen::VectorXd pass_u_;                      ///< the last residual pass: its u and end states
   std::vector<Eigen::VectorXd> pass_end_;

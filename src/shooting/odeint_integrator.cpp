@@ -138,13 +138,15 @@ class OdeintIntegrator final : public SegmentIntegrator {
     double s = s_a, h = dir * std::min(1e-3, 0.1 * std::abs(s_b - s_a));
     if (carry && *carry != 0.0) h = dir * std::abs(*carry);
     double proposed = h;
+    const long budget = step_budget(set_, span_budget_);
+    const double h_min = collapsed_step(s_a, s_b);
     try {
       long trials = 0;
       while (dir * (s_b - s) > 1e-14 * std::max(1.0, std::abs(s_b))) {
-        if (++trials > set_.max_steps) {
+        if (++trials > budget) {
           res.status = 1;
           res.s_fail = s;
-          res.message = "odeint: more than " + std::to_string(set_.max_steps) + " steps in one segment";
+          res.message = "odeint: more than " + std::to_string(budget) + " steps in one segment";
           return false;
         }
         const bool clipped = dir * (s + h - s_b) > 0.0;
@@ -155,6 +157,12 @@ class OdeintIntegrator final : public SegmentIntegrator {
           proposed = clipped ? unclipped : h;
         } else {
           proposed = h;
+          if (std::abs(h) < h_min) {
+            res.status = 1;
+            res.s_fail = s;
+            res.message = "odeint: the step size collapsed (h = " + std::to_string(h) + " at s0 = " + std::to_string(s) + ")";
+            return false;
+          }
         }
       }
       if (carry) *carry = proposed;

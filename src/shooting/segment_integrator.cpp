@@ -15,6 +15,7 @@ SegmentResult SegmentIntegrator::integrate_states_batch(const SegmentProblem& p,
                                                         std::vector<Eigen::VectorXd>& y_end) {
   y_end.resize(spans.size());
   return one_after_another(spans.size(), [&](size_t i) {
+    const BudgetScope scope(span_budget_, spans[i].max_steps);
     return integrate_state(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i]);
   });
 }
@@ -27,6 +28,7 @@ SegmentResult SegmentIntegrator::integrate_sensitivities_batch(const SegmentProb
   y_end.resize(spans.size());
   Phi.resize(spans.size());
   return one_after_another(spans.size(), [&](size_t i) {
+    const BudgetScope scope(span_budget_, spans[i].max_steps);
     return integrate_sensitivities(p, spans[i].s_a, spans[i].s_b, y0[i], y_end[i], Phi[i]);
   });
 }

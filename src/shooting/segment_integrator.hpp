@@ -3,6 +3,9 @@
 // Phi = d y(s_b) / d (y(s_a), params) for the multiple-shooting Jacobian, or with quadratures
 // and samples for the observables; s_b < s_a integrates backward (towards a pole's start from
 // the inside is unstable, so the south cap is integrated backward from its series start).
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +60,9 @@ struct IntegratorSettings {
 /// One segment of a batch, integrated from s_a to s_b (s_b < s_a: backward).
 struct SegmentSpan {
   double s_a = 0.0, s_b = 0.0;
+  /// This segment's step budget (0: IntegratorSettings::max_steps; never above it). A batch
+  /// integrated as one ODE takes the largest budget of its segments (0 if any has none).
+  long max_steps = 0;
 };
 
 struct SegmentResult {
@@ -65,15 +71,34 @@ struct SegmentResult {
   double s_fail = 0.0;       ///< where it failed
   long steps = 0;
   int segment = -1;          ///< batch: the segment that failed (-1: none, or not known)
+  /// Batch passes that succeeded: each segment's steps (a group integrated as one ODE: the
+  /// group's steps for each of its segments).
+  std::vector<long> segment_steps;
 };
 
+/// The step budget of a span under the settings (see SegmentSpan::max_steps).
+inline long step_budget(const IntegratorSettings& set, long span_budget) {
+  return span_budget > 0 && span_budget < set.max_steps ? span_budget : set.max_steps;
+}
+
+/// The step-size collapse guard of every integration from s_a to s_b: a step shorter than
+/// kCollapsedSteps units in the last place of the independent variable (16 eps max(|s_a|, |s_b|))
+/// no longer moves s by a meaningful amount. An integrator whose step falls below it, which
+/// happens when a trial state drives the solution towards a point where the right-hand side
+/// blows up or leaves the model's domain (CVODES then cuts the step at every domain exit and
+/// creeps towards the exit point until max_steps), fails at once, recoverably, instead.
+inline double collapsed_step(double s_a, double s_b) {
+  constexpr double kCollapsedSteps = 16.0;
+  return kCollapsedSteps * std::numeric_limits<double>::epsilon() * std::max(std::abs(s_a), std::abs(s_b));
+}
+
 /// Runs one(i) -> SegmentResult for the segments i = 0..N-1 one after the other, summing their
-/// steps (and keeping each segment's in *steps when given); the first failure ends the pass,
-/// naming its segment, with the steps taken so far.
+/// steps (and keeping each segment's in segment_steps); the first failure ends the pass, naming
+/// its segment, with the steps taken so far.
 template <class One>
-SegmentResult one_after_another(size_t N, One&& one, std::vector<long>* steps = nullptr) {
+SegmentResult one_after_another(size_t N, One&& one) {
   SegmentResult total;
-  if (steps) steps->assign(N, 0);
+  total.segment_steps.assign(N, 0);
   for (size_t i = 0; i < N; ++i) {
     SegmentResult r = one(i);
     total.steps += r.steps;
@@ -82,7 +107,7 @@ SegmentResult one_after_another(size_t N, One&& one, std::vector<long>* steps = 
       r.steps = total.steps;
       return r;
     }
-    if (steps) (*steps)[i] = r.steps;
+    total.segment_steps[i] = r.steps;
   }
   return total;
 }
@@ -115,6 +140,21 @@ class SegmentIntegrator {
                                                       const std::vector<Eigen::VectorXd>& y0,
                                                       std::vector<Eigen::VectorXd>& y_end,
                                                       std::vector<Eigen::MatrixXd>& Phi);
+
+ protected:
+  /// The step budget of the per-segment integration under way (SegmentSpan::max_steps, 0: none),
+  /// set by the batch entry points around each segment they integrate alone.
+  long span_budget_ = 0;
+  class BudgetScope {
+   public:
+    BudgetScope(long& budget, long value) : budget_(budget) { budget_ = value; }
+    ~BudgetScope() { budget_ = 0; }
+    BudgetScope(const BudgetScope&) = delete;
+    BudgetScope& operator=(const BudgetScope&) = delete;
+
+   private:
+    long& budget_;
+  };
 };
 
 std::unique_ptr<SegmentIntegrator> make_cvodes_integrator(const IntegratorSettings& settings);
