@@ -204,6 +204,23 @@ LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int m
     for (std::size_t j = 0; j < p; ++j) worst = std::max(worst, std::abs(dx(j)) / se[j]);
     return worst;
   };
+  // The drop of sum r^2 the linearised model promises from the current point to its minimum,
+  // r^T J (J^T J)^-1 J^T r (infinite when J^T J is singular: nothing can be promised).
+  auto predicted_gain = [&] {
+    const std::vector<std::vector<double>> J = to_rows(w->J, 1.0);
+    const std::vector<double> r = to_std(w->f);
+    Eigen::MatrixXd A(n, p);
+    Eigen::VectorXd b(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      b(i) = -r[i];
+      for (std::size_t j = 0; j < p; ++j) A(i, j) = J[i][j];
+    }
+    const Eigen::MatrixXd N = A.transpose() * A;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+    if (ldlt.info() != Eigen::Success || internal_stderr(J, r).empty()) return std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd g = A.transpose() * b;
+    return double(g.dot(ldlt.solve(g)));
+  };
   const char* at_minimum = "the Gauss-Newton step from the result is below 0.01 of every standard error";
   double cost = cost_of();
   double step_sigma = predicted_step_in_sigma();
@@ -236,9 +253,14 @@ LmOutcome levenberg_marquardt(FitProblem& problem, std::vector<double> x0, int m
     if (it >= 3 && recent_gain[0] + recent_gain[1] + recent_gain[2] <= 1e-6 * new_cost)
       return finish("converged", "chi^2 gained less than 1e-6 relative over three iterations (a parameter runs to "
                                  "where it has no effect)");
-    if (it >= 3 && stall_rss > 0 && recent_gain[0] + recent_gain[1] + recent_gain[2] <= stall_rss)
-      return finish("converged", "chi^2 gained less than the caller's bar over three iterations (a gain below what "
-                                 "the noise lets any test see)");
+    // The caller's bar, in N^2 (the gains here are in the residuals' units, (F / fscale)^2):
+    // the last three iterations together gained less than it, and the Gauss-Newton model of the
+    // rest promises less than 10x it (a start that crawls while a linear parameter is far from
+    // its minimum is not stopped: the model promises the whole drop).
+    if (it >= 3 && stall_rss > 0 && (recent_gain[0] + recent_gain[1] + recent_gain[2]) * fscale * fscale <= stall_rss &&
+        predicted_gain() * fscale * fscale <= 10 * stall_rss)
+      return finish("converged", "chi^2 gained less than the caller's bar over three iterations and the Gauss-Newton "
+                                 "model promises less than 10x it (a gain below what the noise lets any test see)");
     cost = new_cost;
   }
   return finish("not-converged", "max_iterations (" + std::to_string(max_iterations) + ") reached");
