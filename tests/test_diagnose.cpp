@@ -153,6 +153,23 @@ TEST(DiagnoseVerdict, ControlIsNone) {
   EXPECT_FALSE(d.change.found) << d.change.onset << " " << d.change.delta_chi2;
 }
 
+// On a control, a candidate's parameter has nothing to fit: its fit must end on the stall bar
+// (three iterations gaining < 0.1 sigma^2, the Gauss-Newton model promising < 1 sigma^2), not
+// run to max_iterations along the valley it makes with the moduli (until session 9 the bar was
+// compared in the wrong units and never fired: cantilever_compliance took 26 iterations here,
+// 4 with the bar).
+TEST(DiagnoseVerdict, CandidatesOnAControlStopOnTheStallBar) {
+  const analysis::Diagnosis d = run(law_data({}));
+  ASSERT_EQ(d.status, "ok") << d.reason;
+  int fitted = 0;
+  for (const analysis::CandidateResult& k : d.ranking) {
+    if (k.status != "converged" && k.status != "not-converged") continue;
+    ++fitted;
+    EXPECT_LE(k.iterations, 10) << k.effect << ": " << k.reason;
+  }
+  EXPECT_GE(fitted, 3);
+}
+
 // The noise floor of 9c158f1 came from the 15 rows before contact alone and fell 35 % short on
 // this seed (chi^2/dof 2.7: a false alarm); pooled with the contact rows it holds on every seed.
 TEST(DiagnoseVerdict, ControlsOverSeedsRaiseAtMostOneAlarmInTen) {
