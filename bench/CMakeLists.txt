@@ -19,3 +19,8 @@ target_compile_definitions(bench_fit PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 add_executable(bench_cvodes bench_cvodes.cpp)
 target_link_libraries(bench_cvodes PRIVATE afm_core)
 target_compile_definitions(bench_cvodes PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Where one sweep point's CPU time goes (approach vs contact branch), issue 14 (docs/sweeps.md).
+add_executable(bench_sweep_point bench_sweep_point.cpp)
+target_link_libraries(bench_sweep_point PRIVATE afm_core)
+target_compile_definitions(bench_sweep_point PRIVATE AFM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

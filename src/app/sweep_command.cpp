@@ -36,7 +36,8 @@ struct SweepOptions {
   RunOverrides run;
   int threads = 0;
   double point_timeout = 0;
-  bool resume = false, fresh = false, quiet = false, verbose = false;
+  std::string stop_at;
+  bool resume = false, fresh = false, quiet = false, verbose = false, warm_start = false;
 };
 
 /// --shard i/n, or Slurm's array task (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of
@@ -109,9 +110,16 @@ sim::SweepSpec make_spec(const SweepOptions& o, const SweepRanks& ranks) {
   s.at_m = sim::parse_at_list(o.at);
   s.threads = o.threads > 0 ? o.threads : usable_cpus();
   s.point_timeout_s = o.point_timeout;
+  if (!o.stop_at.empty() && o.stop_at != "buckling" && o.stop_at != "max_deformation")
+    throw std::invalid_argument("--stop-at " + o.stop_at + ": expected buckling or max_deformation");
+  s.stop_at_buckling = o.stop_at == "buckling";
+  s.warm_start = o.warm_start;
   s.case_identity = case_identity(o);
   s.dir = o.out_dir.empty() ? "out/" + s.base.name + "-sweep" : o.out_dir;
   std::tie(s.shard, s.shards) = parse_shard(o.shard);
+  if (s.warm_start && s.grid.axes.back().values.size() < 2)
+    throw std::invalid_argument("--warm-start: the last --vary axis has one value, so no point has a predecessor; "
+                                "put an axis of 2 or more values last");
   const auto rank = static_cast<std::size_t>(ranks.rank()), size = static_cast<std::size_t>(ranks.size());
   s.shard += s.shards * rank;
   s.shards *= size;
@@ -125,19 +133,25 @@ void print_header(const sim::SweepSpec& s, const SweepRanks& ranks) {
               s.base.run.points, s.base.run.integrator.c_str());
   for (const auto& a : s.grid.axes)
     if (a.group) std::printf("  %s\n", sim::group_statement(s.base, a.key).c_str());
+  if (s.stop_at_buckling) std::printf("  each curve ends at its buckling event (--stop-at buckling)\n");
+  if (s.warm_start)
+    std::printf("  warm starts: chains of %zu points along %s, each from its predecessor's zero-force state; shards "
+                "and ranks take whole chains\n",
+                s.grid.axes.back().values.size(), s.grid.axes.back().key.c_str());
   const std::size_t size = static_cast<std::size_t>(ranks.size()), slices = s.shards / size;
+  const char* unit = s.warm_start ? "the chains with chain index" : "the points with index";
   if (slices > 1)
-    std::printf("  shard %zu of %zu: the points with index %% %zu == %zu\n", s.shard % slices, slices, slices,
+    std::printf("  shard %zu of %zu: %s %% %zu == %zu\n", s.shard % slices, slices, unit, slices,
                 s.shard % slices);
   if (ranks.parallel() && s.threads > usable_cpus())
     std::printf("  note: --threads %d but rank 0 may run on %d CPU%s (the launcher's binding): add --bind-to none "
                 "or --map-by slot:PE=%d to mpirun\n",
                 s.threads, usable_cpus(), usable_cpus() == 1 ? "" : "s", s.threads);
   if (ranks.parallel() && slices == 1)
-    std::printf("  %zu MPI ranks: rank r computes the points with index %% %zu == r; rank 0 writes the table\n", size,
+    std::printf("  %zu MPI ranks: rank r computes %s %% %zu == r; rank 0 writes the table\n", size, unit,
                 size);
   else if (ranks.parallel())
-    std::printf("  %zu MPI ranks: rank r computes the points with index %% %zu == %zu + %zu r\n", size, s.shards,
+    std::printf("  %zu MPI ranks: rank r computes %s %% %zu == %zu + %zu r\n", size, unit, s.shards,
                 s.shard % slices, slices);
 }
 
@@ -276,6 +290,13 @@ void add_sweep_command(CLI::App& app) {
                   "i/n: compute only the points with index % n == i, into the shared DIR (Slurm job arrays: "
                   "defaults to SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN / SLURM_ARRAY_TASK_COUNT when set); the "
                   "shard that finishes last, or a run without --shard, writes sweep.csv from the records");
+  sub->add_option("--stop-at", o->stop_at,
+                  "buckling: end each curve at its buckling event (no post-buckling branch; enough for a regime map); "
+                  "max_deformation (the default): trace to --max-deformation");
+  sub->add_flag("--warm-start", o->warm_start,
+                "chain the points along the last --vary axis: each starts from its predecessor's zero-force state "
+                "instead of the approach from the sphere (a chain is the unit of the threads, shards and MPI ranks, "
+                "so the table still does not depend on them)");
   sub->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
   sub->add_flag("--verbose,-v", o->verbose, "one line per computed point on stderr");
   sub->callback([o]() {

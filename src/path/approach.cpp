@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 #include "model/asymptotes.hpp"
+#include "path/acceptance.hpp"
 
 namespace afm::path::detail {
 namespace {
@@ -162,6 +163,32 @@ bool Tracer::approach_by_wall_homotopy() {
     curve_.reason = std::string("wall homotopy: ") + e.what();
     return false;
   }
+  return settle_zero_force(state);
+}
+
+bool Tracer::approach_from_warm_start() {
+  if (!m_.symmetric() || needs_wall_homotopy(m_) || s_.warm_start->size() == 0) return false;
+  Eigen::VectorXd u = *s_.warm_start;
+  const Control c{ControlKind::PoleHeight, solver_.control_value(ControlKind::PoleHeight, u)};
+  if (!budget_.take()) return false;
+  ++curve_.solves;
+  const SolveSummary sum = solver_.solve(c, u);
+  CurvePoint state;
+  std::string why;
+  try {
+    if (sum.ok) state.obs = solver_.observe(u);
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  log_solve(c, sum, sum.ok && why.empty() ? &state.obs : nullptr);
+  if (!sum.ok || !why.empty() || !acceptable(state.obs, m_, why)) {
+    ++curve_.failed_solves;
+    if (s_.log) s_.log("warm start not usable (" + (why.empty() ? sum.message : why) + "): the approach instead");
+    return false;
+  }
+  state.u = u;
+  state.control = c.kind;
+  state.solve_flags = sum.flags;
   return settle_zero_force(state);
 }
 

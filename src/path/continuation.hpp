@@ -34,6 +34,14 @@ struct PathSettings {
   Continuation continuation = Continuation::Natural;
   double max_deformation = 0.05;        ///< Delta_C^ at which the curve ends
   std::optional<double> max_force;      ///< F^ at which it ends earlier
+  /// End the curve (complete) at the point that confirms the buckling event: no post-buckling
+  /// branch (a regime map needs only whether and where the shell buckles, docs/sweeps.md).
+  bool stop_at_buckling = false;
+  /// The zero-force state of a neighbouring model with the same unknowns (a sweep's predecessor,
+  /// docs/sweeps.md "Warm starts"): solved at its north-pole height, then settled to F = 0,
+  /// instead of the approach from the sphere (no approach points then); where that fails, the
+  /// approach as without it. Adhesive symmetric walls only; nullptr: none.
+  const Eigen::VectorXd* warm_start = nullptr;
   int points = 100;                     ///< target number of points on the contact branch
   int approach_steps = 8;
   int max_halvings = 8;
@@ -78,6 +86,7 @@ struct ForceCurve {
   std::vector<double> limit_points;  ///< Delta_C^ where z_cs reversed (folds in z_cs, where the
                                      ///< Jacobian under z_cs control is singular)
   int solves = 0, failed_solves = 0;
+  bool warm_start_failed = false; ///< PathSettings::warm_start given but not used (the approach ran)
   Continuation continuation = Continuation::Natural; ///< how the contact branch was followed
   BudgetStop budget_stop = BudgetStop::None;         ///< the budget that ended the curve, if one did
 };

@@ -72,6 +72,11 @@ bool Tracer::finish_at_max_deformation(CurvePoint& p, const CurvePoint& last) {
 }
 
 bool Tracer::reached_max_force() {
+  if (s_.stop_at_buckling && curve_.buckling.found) {
+    curve_.complete = true;
+    curve_.reason = "reached the buckling point (stop at buckling)";
+    return true;
+  }
   if (!s_.max_force || curve_.points.back().obs.force < *s_.max_force) return false;
   curve_.complete = true;
   curve_.reason = "reached max_force";

@@ -93,9 +93,10 @@ ForceCurve Tracer::run() {
 
 void Tracer::follow() {
   std::vector<CurvePoint> approach;
-  const bool ok = m_.cantilever.potential.kind == model::PotentialKind::AttractiveRepulsive
-                      ? approach_adhesive(approach)
-                      : approach_repulsive(approach);
+  const bool adhesive = m_.cantilever.potential.kind == model::PotentialKind::AttractiveRepulsive;
+  const bool warm = adhesive && s_.warm_start && approach_from_warm_start();
+  if (s_.warm_start && !warm) curve_.reason.clear(), curve_.warm_start_failed = true;
+  const bool ok = warm || (adhesive ? approach_adhesive(approach) : approach_repulsive(approach));
   for (auto& p : approach) p.delta_c = curve_.z_cs_zero - p.obs.z_cs;
   approach.erase(std::remove_if(approach.begin(), approach.end(), [](const CurvePoint& p) { return p.delta_c >= 0; }),
                  approach.end());

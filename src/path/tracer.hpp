@@ -41,6 +41,8 @@ class Tracer {
   bool approach_repulsive(std::vector<CurvePoint>& approach);
   bool approach_by_arclength(std::vector<CurvePoint>& approach);
   bool approach_by_wall_homotopy();
+  /// PathSettings::warm_start solved at its own north-pole height, then settle_zero_force.
+  bool approach_from_warm_start();
 
   // zero_force.cpp
   bool find_zero_force(ControlKind kind, const CurvePoint& before, const CurvePoint& after, CurvePoint& root);
@@ -71,7 +73,8 @@ class Tracer {
   /// last point solved exactly there (from p or `last`) is recorded and the curve complete;
   /// otherwise false and p is left to the caller.
   bool finish_at_max_deformation(CurvePoint& p, const CurvePoint& last);
-  /// The last recorded point's F past max_force: the curve is complete.
+  /// The last recorded point's F past max_force, or the buckling event found with
+  /// stop_at_buckling: the curve is complete.
   bool reached_max_force();
   /// Stall exit: policy.stall_points accepted points that moved Delta_C by less than one target
   /// step in all.

@@ -51,6 +51,13 @@ double SimulatedCurve::monotone_end_m() const {
   return end;
 }
 
+WarmStart SimulatedCurve::zero_force_state() const {
+  WarmStart w;
+  if (!curve.points.empty()) w.state = curve.points.front().u;
+  w.solver_settings = solver_settings;
+  return w;
+}
+
 std::optional<double> SimulatedCurve::force_at(double t) const {
   std::vector<double> x, y;
   for (std::size_t i = 0; i < approach_delta_c_m.size(); ++i)
@@ -95,9 +102,13 @@ SimulatedCurve simulate(const model::Case& c, const SimulateOptions& o) {
   if (o.progress) ps.progress = [&](double f, const path::Observables&) { o.progress(f); };
   if (o.log) ps.log = o.log;
   ps.budget.cancel = o.cancel;
+  ps.stop_at_buckling = o.stop_at_buckling;
+  if (o.warm_start && o.warm_start->state.size() > 0 && o.warm_start->solver_settings == out.solver_settings)
+    ps.warm_start = &o.warm_start->state;
   const auto t0 = std::chrono::steady_clock::now();
   out.curve = path::trace_curve(*solver, m, ps);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.warm_started = ps.warm_start && !out.curve.warm_start_failed;
   out.complete = out.curve.complete;
   out.reason = out.curve.reason;
   for (const auto& p : out.curve.points) {

@@ -14,6 +14,12 @@
 
 namespace afm::sim {
 
+/// A zero-force state and the solver settings it was solved with (the unknowns' layout).
+struct WarmStart {
+  Eigen::VectorXd state;
+  nlohmann::json solver_settings;
+};
+
 struct SimulateOptions {
   /// Called after every equilibrium solve with the fraction of max_deformation reached.
   std::function<void(double fraction)> progress;
@@ -24,6 +30,13 @@ struct SimulateOptions {
   /// Set to true by another thread to stop the curve at its next solve (a sweep or a fit that
   /// gives up, Python's interrupt): the curve comes back incomplete with the points so far.
   const std::atomic<bool>* cancel = nullptr;
+  /// End the curve, complete, at the point that confirms the buckling event
+  /// (path::PathSettings::stop_at_buckling).
+  bool stop_at_buckling = false;
+  /// A neighbouring case's zero-force state (SimulatedCurve::zero_force_state) and the solver
+  /// settings it was solved with: used as path::PathSettings::warm_start when this case's
+  /// solver settings are the same (the same unknowns), else ignored.
+  const WarmStart* warm_start = nullptr;
 };
 
 struct SimulatedCurve {
@@ -43,6 +56,13 @@ struct SimulatedCurve {
   std::string solver;
   nlohmann::json solver_settings;
   double seconds = 0;
+  /// SimulateOptions::warm_start was used (the approach was skipped); false when none was given,
+  /// its solver settings differed or its solve failed (the approach ran).
+  bool warm_started = false;
+
+  /// The solution at the zero-force point (the contact branch's first point) with the solver
+  /// settings, to warm-start a neighbouring case; empty state without a contact branch.
+  WarmStart zero_force_state() const;
 
   /// The largest Delta_C [m] up to which delta_c_m rises monotonically from the first point
   /// (past a snap-back the curve is not a function of Delta_C).

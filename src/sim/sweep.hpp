@@ -38,6 +38,13 @@ struct SweepSpec {
   /// This process computes the points with index % shards == shard (a Slurm array task, or
   /// one machine of several sharing DIR); the others are read when recorded.
   std::size_t shard = 0, shards = 1;
+  /// End each curve at its buckling event (sim::SimulateOptions::stop_at_buckling): a regime
+  /// map needs only whether and where the shell buckles, not the post-buckling branch.
+  bool stop_at_buckling = false;
+  /// Warm starts (docs/sweeps.md): the points are chained along the last axis, each starting
+  /// from its predecessor's zero-force state (DIR/points/NNNN/zero_force_state.json); a chain
+  /// is the unit of work of the threads, the shards and the MPI ranks (chain % shards == shard).
+  bool warm_start = false;
 };
 
 struct PointRecord {
@@ -50,6 +57,7 @@ struct PointRecord {
   std::optional<double> buckling_delta_c_m, buckling_force_N;
   double seconds = 0;
   bool resumed = false;        ///< read from DIR, not computed by this run
+  bool warm_started = false;   ///< SweepSpec::warm_start: the predecessor's state was used
 };
 
 struct SweepProgress {
@@ -75,6 +83,9 @@ std::string sweep_identity(const SweepSpec& s);
 std::string point_identity(const SweepSpec& s, std::size_t index);
 /// DIR/points/NNNN (at least 4 digits, more for grids of 10000 points and up).
 std::string point_dir(const SweepSpec& s, std::size_t index);
+/// What a shard takes whole: the point's index, or with warm starts its chain (index / the
+/// last axis's size). A process computes the units with unit % shards == shard.
+std::size_t shard_unit(const SweepSpec& s, std::size_t index);
 
 /// Readies DIR: when it holds a sweep (sweep.json) of another case or grid, throws
 /// std::invalid_argument unless `fresh`; `fresh` removes DIR/points, sweep.csv and sweep.json

@@ -33,10 +33,16 @@ std::optional<double> record_opt(const nlohmann::json& j) {
   return j.is_number() ? std::optional<double>(j.get<double>()) : std::nullopt;
 }
 
+/// The options that change a point's curve, appended only when set (earlier sweeps keep their
+/// identities).
+std::string curve_options(const SweepSpec& s) {
+  return std::string(s.stop_at_buckling ? "--stop-at buckling\n" : "") + (s.warm_start ? "--warm-start\n" : "");
+}
+
 } // namespace
 
 std::string sweep_identity(const SweepSpec& s) {
-  std::string t = s.case_identity + "\n";
+  std::string t = s.case_identity + "\n" + curve_options(s);
   for (const SweepAxis& a : s.grid.axes) {
     t += a.key + "=";
     for (double v : a.values) t += exact(v) + ",";
@@ -46,10 +52,14 @@ std::string sweep_identity(const SweepSpec& s) {
 }
 
 std::string point_identity(const SweepSpec& s, std::size_t index) {
-  std::string t = s.case_identity + "\n";
+  std::string t = s.case_identity + "\n" + curve_options(s);
   const auto v = s.grid.values(index);
   for (std::size_t k = 0; k < v.size(); ++k) t += s.grid.axes[k].key + "=" + exact(v[k]) + "\n";
   return fnv1a(t);
+}
+
+std::size_t shard_unit(const SweepSpec& s, std::size_t index) {
+  return s.warm_start ? index / std::max<std::size_t>(1, s.grid.axes.back().values.size()) : index;
 }
 
 std::string point_dir(const SweepSpec& s, std::size_t index) {
@@ -62,7 +72,7 @@ std::string point_dir(const SweepSpec& s, std::size_t index) {
 nlohmann::json record_json(const SweepSpec& s, const PointRecord& r) {
   nlohmann::json values = nlohmann::json::object();
   for (std::size_t k = 0; k < r.values.size(); ++k) values[s.grid.axes[k].key] = r.values[k];
-  return {{"identity", point_identity(s, r.index)},
+  nlohmann::json j{{"identity", point_identity(s, r.index)},
           {"index", r.index},
           {"values", values},
           {"status", r.status},
@@ -74,6 +84,8 @@ nlohmann::json record_json(const SweepSpec& s, const PointRecord& r) {
           {"force_N", r.force_N},
           {"approach_delta_c_m", r.approach_delta_c_m},
           {"approach_force_N", r.approach_force_N}};
+  if (s.warm_start) j["warm_started"] = r.warm_started;
+  return j;
 }
 
 void begin_point(const SweepSpec& s, std::size_t index) {
@@ -81,6 +93,28 @@ void begin_point(const SweepSpec& s, std::size_t index) {
   fs::create_directories(d);
   fs::remove(d / "metadata.json"); // the done-marker goes first, so a crash leaves an unfinished point
   fs::remove(d / "curve.csv");
+  fs::remove(d / "zero_force_state.json");
+}
+
+void write_zero_force_state(const SweepSpec& s, std::size_t index, const WarmStart& w) {
+  const nlohmann::json j{{"state", std::vector<double>(w.state.data(), w.state.data() + w.state.size())},
+                         {"solver_settings", w.solver_settings}};
+  io::write_text_atomically((fs::path(point_dir(s, index)) / "zero_force_state.json").string(), j.dump() + "\n");
+}
+
+WarmStart read_zero_force_state(const SweepSpec& s, std::size_t index) {
+  WarmStart w;
+  std::ifstream f(fs::path(point_dir(s, index)) / "zero_force_state.json");
+  if (!f) return w;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(f);
+    const auto v = j.at("state").get<std::vector<double>>();
+    w.state = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+    w.solver_settings = j.at("solver_settings");
+  } catch (const std::exception&) {
+    w = WarmStart{}; // unreadable: the successor starts cold
+  }
+  return w;
 }
 
 void finish_point(const SweepSpec& s, const PointRecord& r, nlohmann::json metadata) {
@@ -108,6 +142,7 @@ std::optional<PointRecord> read_point(const SweepSpec& s, std::size_t index) {
     r.approach_force_N = j.at("approach_force_N").get<std::vector<double>>();
     if (r.delta_c_m.size() != r.force_N.size() || r.approach_delta_c_m.size() != r.approach_force_N.size())
       return std::nullopt;
+    r.warm_started = j.value("warm_started", false);
     r.resumed = true;
     return r;
   } catch (const std::exception&) {

@@ -23,7 +23,7 @@ std::size_t stays_from(const std::vector<double>& n, double level) {
 } // namespace
 
 Regime classify_regime(const std::vector<double>& dc, const std::vector<double>& f,
-                       std::optional<double> buckling, const model::Model& m) {
+                       std::optional<double> buckling, const model::Model& m, bool post_buckling) {
   Regime r;
   std::vector<double> ex, ey; // the envelope: each point beyond every earlier Delta_C
   for (std::size_t i = 0; i < dc.size() && i < f.size(); ++i)
@@ -70,7 +70,7 @@ Regime classify_regime(const std::vector<double>& dc, const std::vector<double>&
   const std::string up = *r.fluid_share >= kFluidShare ? "pressure" : "stiffening";
   if (buckling) {
     r.sequence = "reissner>pogorelov";
-    if (x[a] >= *buckling && ne >= kPostBucklingUp) r.sequence += ">" + up;
+    if (post_buckling && x[a] >= *buckling && ne >= kPostBucklingUp) r.sequence += ">" + up;
     return r;
   }
   if (const std::size_t j = stays_from(n, kCubic); j < n.size() && x[j] <= kCubicOnset * m.scales.length) {

@@ -27,7 +27,10 @@ struct PointTimeout {};
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-PointRecord compute_point(const SweepSpec& s, std::size_t index, nlohmann::json& metadata) {
+/// One point's curve; with warm starts from `warm` (the predecessor's zero-force state, or an
+/// empty one), and its own zero-force state left in `warm` for the successor (written to the
+/// point's folder before its done-marker; empty where the point has no contact branch).
+PointRecord compute_point(const SweepSpec& s, std::size_t index, nlohmann::json& metadata, WarmStart* warm) {
   PointRecord r;
   r.index = index;
   r.values = s.grid.values(index);
@@ -45,6 +48,8 @@ PointRecord compute_point(const SweepSpec& s, std::size_t index, nlohmann::json&
   try {
     const model::Case c = point_case(s.base, s.grid, index);
     SimulateOptions o;
+    o.stop_at_buckling = s.stop_at_buckling;
+    if (warm) o.warm_start = warm;
     if (s.point_timeout_s > 0)
       o.log = [&](const std::string&) {
         if (since(t0) > s.point_timeout_s) throw PointTimeout{};
@@ -58,11 +63,18 @@ PointRecord compute_point(const SweepSpec& s, std::size_t index, nlohmann::json&
     r.approach_force_N = sim.approach_force_N;
     r.buckling_delta_c_m = sim.buckling_delta_c_m;
     r.buckling_force_N = sim.buckling_force_N;
+    r.warm_started = sim.warm_started;
+    if (warm) {
+      *warm = sim.zero_force_state();
+      if (warm->state.size() > 0) write_zero_force_state(s, index, *warm);
+    }
     io::write_curve_csv(point_dir(s, index) + "/curve.csv", sim.model, sim.curve);
     metadata = io::metadata(c, sim.model, sim.curve, io::RunInfo{sim.solver, sim.solver_settings, sim.seconds});
   } catch (const PointTimeout&) {
+    if (warm) *warm = WarmStart{};
     r = failed("still solving after --point-timeout " + std::to_string(static_cast<int>(s.point_timeout_s)) + " s");
   } catch (const std::exception& e) {
+    if (warm) *warm = WarmStart{};
     r = failed(e.what());
   }
   r.seconds = since(t0);
@@ -108,11 +120,17 @@ SweepResult run_sweep(const SweepSpec& s, const std::function<void(const SweepPr
   std::vector<bool> have(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     if (auto r = read_point(s, i)) out.points[i] = std::move(*r), have[i] = true, ++out.resumed;
-    else if (i % s.shards == s.shard) todo.push_back(i);
+    else if (shard_unit(s, i) % s.shards == s.shard) todo.push_back(i);
   }
+  // The threads' units of work: one point each, or with warm starts a chain (the points of one
+  // shard unit, in order), so that each point starts from its fixed predecessor.
+  std::vector<std::vector<std::size_t>> units;
+  for (std::size_t i : todo)
+    if (units.empty() || !s.warm_start || shard_unit(s, units.back().back()) != shard_unit(s, i)) units.push_back({i});
+    else units.back().push_back(i);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   out.threads = static_cast<int>(std::min<std::size_t>(s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw,
-                                                       std::max<std::size_t>(todo.size(), 1)));
+                                                       std::max<std::size_t>(units.size(), 1)));
 
   std::mutex mutex;
   SweepProgress progress{out.resumed + todo.size(), 0, out.resumed, todo.size(), 0, 0};
@@ -129,14 +147,20 @@ SweepResult run_sweep(const SweepSpec& s, const std::function<void(const SweepPr
   std::atomic<bool> abort{false};
   std::exception_ptr error;
   const auto worker = [&] {
-    for (std::size_t k; !abort && (k = next++) < todo.size();) {
+    for (std::size_t k; !abort && (k = next++) < units.size();) {
       try {
-        nlohmann::json metadata;
-        PointRecord r = compute_point(s, todo[k], metadata);
-        finish_point(s, r, std::move(metadata));
-        std::lock_guard<std::mutex> lock(mutex);
-        out.points[r.index] = r;
-        report(out.points[r.index]);
+        WarmStart warm; // the predecessor's state: none for a chain's first point
+        for (std::size_t i : units[k]) {
+          if (abort) break;
+          const std::size_t first = shard_unit(s, i) * s.grid.axes.back().values.size();
+          if (s.warm_start && i > first && have[i - 1]) warm = read_zero_force_state(s, i - 1);
+          nlohmann::json metadata;
+          PointRecord r = compute_point(s, i, metadata, s.warm_start ? &warm : nullptr);
+          finish_point(s, r, std::move(metadata));
+          std::lock_guard<std::mutex> lock(mutex);
+          out.points[r.index] = r;
+          report(out.points[r.index]);
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();

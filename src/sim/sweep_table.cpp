@@ -111,7 +111,7 @@ std::vector<std::string> sweep_row(const SweepSpec& s, const PointRecord& r) {
   row.push_back(r.delta_c_m.empty() ? "" : table_num(curve.monotone_end_m()));
   row.push_back(table_num(r.buckling_delta_c_m));
   row.push_back(table_num(r.buckling_force_N));
-  const Regime g = m ? classify_regime(r.delta_c_m, r.force_N, r.buckling_delta_c_m, *m) : Regime{};
+  const Regime g = m ? classify_regime(r.delta_c_m, r.force_N, r.buckling_delta_c_m, *m, !s.stop_at_buckling) : Regime{};
   row.push_back(g.sequence);
   row.push_back(table_num(g.exponent_end));
   row.push_back(table_num(g.fluid_share));
@@ -167,6 +167,9 @@ nlohmann::json sweep_json(const SweepSpec& s, const SweepResult* result) {
                {"order", "grid order: the first axis slowest, the last fastest; case keys applied first, then groups"},
                {"axes", axes}};
   j["at_delta_c_m"] = s.at_m;
+  j["stop_at"] = s.stop_at_buckling ? "buckling" : "max_deformation";
+  j["warm_start"] = s.warm_start ? "chained along the last axis: each point from its predecessor's zero-force state"
+                                 : "none: every point from the sphere";
   j["regime_rule"] = kRegimeRule;
   j["columns"] = sweep_header(s);
   if (!result) return j;
@@ -177,7 +180,7 @@ nlohmann::json sweep_json(const SweepSpec& s, const SweepResult* result) {
   for (const PointRecord& r : result->points) {
     ++status[r.status];
     const auto pm = point_model(point_case(s.base, s.grid, r.index));
-    const std::string seq = pm ? classify_regime(r.delta_c_m, r.force_N, r.buckling_delta_c_m, *pm).sequence : "";
+    const std::string seq = pm ? classify_regime(r.delta_c_m, r.force_N, r.buckling_delta_c_m, *pm, !s.stop_at_buckling).sequence : "";
     ++regimes[seq.empty() ? "unclassified" : seq];
     if (!r.resumed) sum += r.seconds, worst = std::max(worst, r.seconds), ++computed;
   }
