@@ -33,4 +33,22 @@ TEST(BucklingCurve, PAHPSSBucklesNearEqn15) {
   // the pole curvature changes sign inside the film long before
   ASSERT_TRUE(curve.curvature_sign_change.found);
   EXPECT_LT(curve.curvature_sign_change.delta_c, 0.5 * curve.buckling.delta_c);
+
+  // ended at the buckling event (a regime map's sweeps, --stop-at buckling): the same path up to
+  // the confirming point, so the same buckling point, and nothing after it
+  shooting::ShootingSettings s;
+  s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
+  shooting::ShootingSolver solver(t->model, s);
+  path::PathSettings ps;
+  ps.max_deformation = c.run.max_deformation / c.shell.radius;
+  ps.points = 60;
+  ps.stop_at_buckling = true;
+  const path::ForceCurve stopped = path::trace_curve(solver, t->model, ps);
+  ASSERT_TRUE(stopped.complete) << stopped.reason;
+  ASSERT_TRUE(stopped.buckling.found);
+  EXPECT_NEAR(stopped.buckling.delta_c, curve.buckling.delta_c, 1e-9 * curve.buckling.delta_c);
+  EXPECT_NEAR(stopped.buckling.force, curve.buckling.force, 1e-9 * curve.buckling.force);
+  EXPECT_EQ(stopped.buckling.index, curve.buckling.index);
+  EXPECT_LT(stopped.points.size(), curve.points.size());
+  EXPECT_TRUE(stopped.points.back().obs.ring_contact); // the confirming point is the last
 }

@@ -4,6 +4,7 @@
 // reason, and the command's own resume and refusal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "problems/cases.hpp"
@@ -109,6 +110,57 @@ TEST(Sweep, ShardsThenTheLastOneGiveTheSerialTable) {
   EXPECT_EQ(last.resumed, 1u);
   sim::write_sweep(s, last);
   EXPECT_EQ(testcases::slurp(dir + "/sharded/sweep.csv"), testcases::slurp(dir + "/serial/sweep.csv"));
+}
+
+TEST(Sweep, WarmStartedChainsAgreeWithColdPointsAndDoNotDependOnThreadsShardsOrResuming) {
+  const std::string dir = testcases::scratch_dir("sweep_warm");
+  const std::vector<std::string> vary{"kb_hat=3e-4,1e-3", "PA_hat=0.5:1.1:3"}; // two chains of 3
+  const auto cold = tiny_sweep(dir + "/cold", vary, 2);
+  const sim::SweepResult rc = run(cold);
+  auto warm = [&](const std::string& name, int threads) {
+    auto s = tiny_sweep(dir + "/" + name, vary, threads);
+    s.warm_start = true;
+    return s;
+  };
+  const auto w1 = warm("w1", 1), w2 = warm("w2", 2);
+  const sim::SweepResult r1 = run(w1), r2 = run(w2);
+  const std::string table = testcases::slurp(dir + "/w1/sweep.csv");
+  EXPECT_EQ(table, testcases::slurp(dir + "/w2/sweep.csv"));
+  EXPECT_EQ(r2.threads, 2);
+  const auto head = sim::sweep_header(w1);
+  for (std::size_t i = 0; i < w1.grid.size(); ++i) {
+    ASSERT_EQ(r1.points[i].status, "complete") << r1.points[i].reason;
+    EXPECT_EQ(r1.points[i].warm_started, i % 3 != 0) << i; // a chain's first point starts cold
+    EXPECT_EQ(testcases::slurp(sim::point_dir(w1, i) + "/curve.csv"), testcases::slurp(sim::point_dir(w2, i) + "/curve.csv"));
+    // the same contact branch as from the sphere: each point's Delta_C to 1e-6 of the step,
+    // its F to 1e-6 of the curve's largest (F_at near Delta_C = 0 differs more: the cold curve's
+    // approach points shape the interpolant there, docs/sweeps.md)
+    const auto& w = r1.points[i];
+    const auto& c = rc.points[i];
+    ASSERT_EQ(w.delta_c_m.size(), c.delta_c_m.size()) << i;
+    const double f_max = *std::max_element(c.force_N.begin(), c.force_N.end());
+    for (std::size_t j = 0; j < c.delta_c_m.size(); ++j) {
+      EXPECT_NEAR(w.delta_c_m[j], c.delta_c_m[j], 1e-6 * 40e-9 / 3) << i << " " << j;
+      EXPECT_NEAR(w.force_N[j], c.force_N[j], 1e-6 * f_max) << i << " " << j;
+    }
+    EXPECT_TRUE(w.approach_delta_c_m.empty() == w.warm_started) << i;
+    const std::size_t regime = std::find(head.begin(), head.end(), "regime") - head.begin();
+    ASSERT_LT(regime, head.size());
+    EXPECT_EQ(sim::sweep_row(w1, w)[regime], sim::sweep_row(cold, c)[regime]) << i;
+  }
+  // two shards (whole chains), the second resuming the first's: the same table
+  auto sh = warm("shards", 1);
+  sh.shards = 2;
+  sh.shard = 1;
+  sim::prepare_sweep_dir(sh, false, false);
+  EXPECT_FALSE(sim::run_sweep(sh).all_recorded);
+  fs::remove(sim::point_dir(sh, 4) + "/metadata.json"); // killed in point 4: resumed from point 3's state
+  sh.shard = 0;
+  sim::prepare_sweep_dir(sh, false, false);
+  EXPECT_FALSE(sim::run_sweep(sh).all_recorded);
+  sh.shards = 1;
+  EXPECT_EQ(run(sh).resumed, 5u);
+  EXPECT_EQ(testcases::slurp(dir + "/shards/sweep.csv"), table);
 }
 
 TEST(Sweep, AFailedPointIsARowWithItsReason) {
