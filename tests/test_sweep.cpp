@@ -207,6 +207,12 @@ TEST(SweepRegime, AnalyticLawsAreNamedAsThePaperNamesThem) {
   });
   r = sim::classify_regime(rpp.dc, rpp.f, db, m);
   EXPECT_EQ(r.sequence, "reissner>pogorelov>pressure") << *r.exponent_end;
+  // ended at the buckling event (--stop-at buckling): no post-buckling test, and the event alone
+  // decides even on a branch too short for the exponents
+  EXPECT_EQ(sim::classify_regime(rpp.dc, rpp.f, db, m, false).sequence, "reissner>pogorelov");
+  Branch four{{0, 4e-8, 8e-8, 1e-7}, {0, 8e-10, 1.6e-9, 1.7e-9}};
+  EXPECT_TRUE(sim::classify_regime(four.dc, four.f, 8e-8, m).sequence.empty());
+  EXPECT_EQ(sim::classify_regime(four.dc, four.f, 8e-8, m, false).sequence, "reissner>pogorelov");
 
   // curved down without a buckling event
   auto soft = branch(300e-9, 30, [&](double d) { return k * 1e-7 * std::sqrt(d / 1e-7); });

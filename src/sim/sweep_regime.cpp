@@ -62,6 +62,10 @@ Regime classify_regime(const std::vector<double>& dc, const std::vector<double>&
     r.linear_end = lin_end;
   }
 
+  if (buckling && !post_buckling) { // ended at the event: it alone is the classification
+    r.sequence = "reissner>pogorelov";
+    return r;
+  }
   if (n.size() < 3) {
     r.note = "fewer than 3 intervals with F > 0 beyond 5% of the branch";
     return r;

@@ -58,7 +58,8 @@ struct Regime {
 /// Classifies the contact branch (Delta_C [m] from the zero-force point, F [N]) of the case
 /// whose model is `m`. `post_buckling` false: the curve was ended at its buckling event
 /// (SweepSpec::stop_at_buckling), so a buckled branch is "reissner>pogorelov" without the ">UP"
-/// test (the few points past the buckling point are not a post-buckling branch).
+/// test (the few points past the buckling point are not a post-buckling branch), however few
+/// intervals it has (the event alone decides).
 Regime classify_regime(const std::vector<double>& delta_c_m, const std::vector<double>& force_N,
                        std::optional<double> buckling_delta_c_m, const model::Model& m, bool post_buckling = true);
 
