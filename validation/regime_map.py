@@ -4,7 +4,11 @@ case over kb_hat x PA_hat (log grids), each point's curve classified by the swee
 drawn as a map coloured by response type with the paper's gas-filled cases marked.
 
     validation/regime_map.py [--binary build/afmshell] [--out out/regime_map] [--n 5]
-                             [--points 15] [--threads 2] [--plot-only]
+                             [--points 10] [--threads 2] [--full-curves] [--plot-only]
+
+Each curve ends at its buckling event (`--stop-at buckling`: the regime needs only whether the
+shell buckles) and starts from its PA_hat-neighbour's zero-force state (`--warm-start`, chains
+along PA_hat); --full-curves traces every curve from the sphere to --max-deformation instead.
 
 kb_hat is solved for bending_modulus and PA_hat for ambient_pressure (the base case's chi = 0.19
 N/m and R0 = 2.1 um held: Definity, cases/definity_fig7.toml, with its W0^ and deltaA^). The
@@ -61,6 +65,8 @@ def run_sweep(a):
            "--points", str(a.points), "--integrator", "odeint", "--continuation", "arclength",
            "--max-deformation", a.max_deformation, "--point-timeout", str(a.point_timeout),
            "--threads", str(a.threads), "--at", "100nm,300nm", "-o", a.out]
+    if not a.full_curves:
+        cmd += ["--stop-at", "buckling", "--warm-start"]
     print(" ".join(cmd), flush=True)
     rc = subprocess.call(cmd)
     if rc not in (0, 3):  # 3: some point stopped or failed; its row says why
@@ -91,6 +97,8 @@ def draw(a, rows):
         label = r["regime"].replace(">", ">\n")
         if r["status"] != "complete":
             label = (label + "\n" if label else "") + "(%s)" % r["status"]
+        if len(kbs) > 12:  # a fine map: colours only
+            continue
         ax.text(math.sqrt(ek[i] * ek[i + 1]), math.sqrt(ep[j] * ep[j + 1]), label, ha="center", va="center",
                 fontsize=6)
     for name, kb, pa in PAPER_CASES:
@@ -121,9 +129,12 @@ def main():
     p.add_argument("--n", type=int, default=5, help="points per axis")
     p.add_argument("--kb", type=float, nargs=2, default=[3e-6, 1e-3])
     p.add_argument("--pa", type=float, nargs=2, default=[1e-3, 3.0])
-    p.add_argument("--points", type=int, default=15, help="points per curve")
+    p.add_argument("--points", type=int, default=10, help="points per curve")
     p.add_argument("--max-deformation", default="500nm")
-    p.add_argument("--point-timeout", type=float, default=180)
+    p.add_argument("--point-timeout", type=float, default=0,
+                   help="seconds after which a point fails (0: none, the table then does not depend on the load)")
+    p.add_argument("--full-curves", action="store_true",
+                   help="no --stop-at buckling and no --warm-start: every curve from the sphere to the end")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--plot-only", action="store_true")
     a = p.parse_args()
