@@ -10,11 +10,10 @@
 namespace afm::path::detail {
 
 bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
-                            std::string& why, const Eigen::VectorXd* direction) {
+                            std::string& why) {
   Control c;
   c.kind = ControlKind::Arclength;
   c.direction = b.u - a.u;
-  if (direction) c.direction = *direction * (c.direction.norm() / direction->norm());
   for (int half = 0; half <= s_.max_halvings; ++half, alpha *= 0.5) {
     c.origin = b.u + alpha * c.direction;
     if (!solve_at(c, {&b, &a}, out, why)) continue;
@@ -64,22 +63,6 @@ bool Tracer::run_arclength_branch() {
     }
     record_contact(std::move(p));
   }
-  // The first arclength step starts on that pole-height step's chord from the zero-force point,
-  // which can cut a bend: where the pole is dimpled by the adhesion already at F = 0 (thin
-  // shells, kb^ ~ 1e-5 on the Definity films) it stays off the branch by a fixed angle however
-  // much the step is halved, and the curve stopped there. The pole-height solve's Jacobian gives
-  // the branch's tangent at its point (ShootingSolver::tangent, one back-substitution); the
-  // first step follows it, oriented along the chord. Later steps use the secant.
-  Eigen::VectorXd first_direction;
-  {
-    const CurvePoint& z = curve_.points[curve_.points.size() - 2];
-    const CurvePoint& b = curve_.points.back();
-    Eigen::VectorXd t;
-    if (p_.arclength_first_tangent && solver_.tangent({ControlKind::PoleHeight, 0.0, {}, {}}, b.u, t)) {
-      const double along = t.dot(b.u - z.u);
-      if (t.allFinite() && t.norm() > 0.0 && along != 0.0) first_direction = along > 0.0 ? t : Eigen::VectorXd(-t);
-    }
-  }
   double alpha = 1.0;
   size_t stall_mark = curve_.points.size();
   double stall_dc = curve_.points.back().delta_c;
@@ -90,8 +73,7 @@ bool Tracer::run_arclength_branch() {
     const CurvePoint& b = curve_.points.back();
     CurvePoint p;
     const double alpha_tried = alpha;
-    const Eigen::VectorXd* direction = step == 0 && first_direction.size() > 0 ? &first_direction : nullptr;
-    if (!arclength_step(a, b, alpha, p_.arclength_max_dz * target, p, why, direction)) {
+    if (!arclength_step(a, b, alpha, p_.arclength_max_dz * target, p, why)) {
       curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
       return false;
     }

@@ -99,9 +99,6 @@ struct ContinuationPolicy {
   double turn_shrink_factor = 0.7;
   /// [-] lengthening factor of a straight, unhalved step
   double arclength_grow = 2.0;
-  /// The first arclength step off the zero-force point along the tangent of the first
-  /// (pole-height) step's solve instead of its chord (branch_arclength.cpp)
-  bool arclength_first_tangent = true;
 
   // --- Branch guard of an arclength step (Keller's hyperplane cutting another branch) ---
   /// [-] largest corrector move, as a fraction of the predicted step

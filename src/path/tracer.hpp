@@ -59,10 +59,9 @@ class Tracer {
   // branch_arclength.cpp
   /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
   /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
-  /// a floor) and the step rejected when it moves z_cs by more than max_dz. direction, where
-  /// given, replaces the secant's direction (at the secant's length).
+  /// a floor) and the step rejected when it moves z_cs by more than max_dz.
   bool arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
-                      std::string& why, const Eigen::VectorXd* direction = nullptr);
+                      std::string& why);
   bool run_arclength_branch();
 
   // events.cpp
