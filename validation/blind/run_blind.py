@@ -330,7 +330,9 @@ def write_results(cases, args, secs):
          "(`afmshell curve --solver fem`%s), physical effects switched on in the FEM's case, measurement effects applied "
          "to its curve, noise 1-3 %% of F_max, 20 rows before contact; diagnosis: shooting solver, odeint, 40 points, "
          "given the shell's case without the effect%s." % (
-             args.cases, args.seed, args.shells, " --measurement-only" if args.measurement_only else "",
+             args.cases, args.seed, args.shells,
+             (" --measurement-only" if args.measurement_only else "") +
+             (" --min-size %g" % args.min_size if args.min_size else ""),
              "stopped after %d of the %d cases, " % (len(cases), args.cases) if len(cases) < args.cases else "", secs,
              ", %d elements" % args.elements if args.elements else ", default mesh",
              ", measurement candidates only" if args.measurement_only else ", every candidate of the library"), ""]
