@@ -7,6 +7,11 @@
 //    jump to the post-buckling branch, while the arclength branch goes round the fold, with
 //    no jump, and reports its two limit points, the first where the pole-height continuation
 //    reports it;
+//  - off a zero-force state whose pole the adhesion has already dimpled (a thin shell on the
+//    Definity films, kb^ = 1.2e-5) the first arclength step's secant (the chord of the first
+//    pole-height step) fails at every halving; the retry along the tangent at that point passes
+//    it and the curve reaches its buckling point (without the retry it stopped after 2 points:
+//    the 30 x 30 regime map of docs/sweeps.md);
 //  - the case key and the option reach metadata.json; bad values exit with code 2.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -242,6 +247,37 @@ points = 5
 integrator = "odeint"
 )";
 } // namespace
+
+TEST(ArclengthCurve, OffAnAdhesionDimpledPoleTheTangentRetryReachesBuckling) {
+  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
+  c.shell.bending_modulus = 1.0216e-17; // kb^ = 1.22e-5 (Definity: 5.8e-16 N m)
+  c.fluid.ambient_pressure = 90.476;     // PA^ = 1e-3
+  c.run.max_deformation = 500e-9;
+  const model::Model m = model::make_model(c);
+  shooting::ShootingSettings s;
+  s.integrator = "odeint";
+  s.rtol = 1e-8;
+  s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
+  shooting::ShootingSolver solver(m, s);
+  path::PathSettings ps;
+  ps.max_deformation = c.run.max_deformation / c.shell.radius;
+  ps.points = 10; // a 55 nm first step: its chord from the zero-force point cuts the bend
+  ps.continuation = path::Continuation::Arclength;
+  ps.stop_at_buckling = true;
+  const path::ForceCurve curve = path::trace_curve(solver, m, ps);
+  ASSERT_GE(curve.points.size(), 4u) << curve.reason;
+  EXPECT_LT(curve.points.front().obs.pole_curvature, 0.0) << "the premise: the pole is dimpled at F = 0";
+  EXPECT_TRUE(curve.complete) << curve.reason;
+  ASSERT_TRUE(curve.buckling.found) << curve.reason;
+  for (size_t i = 1; i < 4; ++i) EXPECT_GT(curve.points[i].delta_c, curve.points[i - 1].delta_c) << "point " << i;
+  // Eqn (15), Delta_C = 5 h for nu = 0.5 (h = 3 sqrt(kb^) R0): 110 nm here; the wide adhesive
+  // film (deltaA / R0 = 0.024) lets this shell buckle earlier (78.9 nm when this was written).
+  const double eqn15 = 15.0 * std::sqrt(m.groups.kb_hat);
+  std::printf("kb^ %.3g: buckling at Delta_C^ %.5f (eqn 15: %.5f), %zu points, %d solves\n", m.groups.kb_hat,
+              curve.buckling.delta_c, eqn15, curve.points.size(), curve.solves);
+  EXPECT_GT(curve.buckling.delta_c, 0.5 * eqn15);
+  EXPECT_LT(curve.buckling.delta_c, 1.0 * eqn15);
+}
 
 TEST(ArclengthCurve, CaseKeyAndOptionReachMetadataBadValuesExit2) {
   const std::string dir = tmpdir();

@@ -10,10 +10,11 @@
 namespace afm::path::detail {
 
 bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
-                            std::string& why) {
+                            std::string& why, const Eigen::VectorXd* direction) {
   Control c;
   c.kind = ControlKind::Arclength;
   c.direction = b.u - a.u;
+  if (direction) c.direction = *direction * (c.direction.norm() / direction->norm());
   for (int half = 0; half <= s_.max_halvings; ++half, alpha *= 0.5) {
     c.origin = b.u + alpha * c.direction;
     if (!solve_at(c, {&b, &a}, out, why)) continue;
@@ -73,9 +74,27 @@ bool Tracer::run_arclength_branch() {
     const CurvePoint& b = curve_.points.back();
     CurvePoint p;
     const double alpha_tried = alpha;
+    // The branch's tangent at b, from b's own solve (one back-substitution; before any other
+    // solve replaces its factorisation), oriented along the secant.
+    Eigen::VectorXd tangent;
+    const bool have_tangent = p_.arclength_tangent_retry &&
+                              solver_.tangent({b.control, 0.0, {}, {}}, b.u, tangent) && tangent.allFinite() &&
+                              tangent.dot(b.u - a.u) != 0.0;
+    if (have_tangent && tangent.dot(b.u - a.u) < 0.0) tangent = -tangent;
     if (!arclength_step(a, b, alpha, p_.arclength_max_dz * target, p, why)) {
-      curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
-      return false;
+      // The secant failed at every halving. Where it is a chord across a bend (the first step
+      // off a pole the adhesion has dimpled; a step into the approach to a fold) it stays off
+      // the branch by a fixed angle however short, and the tangent at b does not: one more
+      // try along it. Steps that succeed on the secant, and so every curve that completed
+      // without this, are unchanged.
+      double alpha_t = 1.0;
+      std::string why_t;
+      if (!have_tangent || !arclength_step(a, b, alpha_t, p_.arclength_max_dz * target, p, why_t, &tangent)) {
+        curve_.reason = "no equilibrium beyond Delta_C^ = " + std::to_string(b.delta_c) + " (arclength): " + why;
+        return false;
+      }
+      alpha = alpha_t;
+      if (s_.log) s_.log("  the secant failed at every halving (" + why + "); a step along the tangent at b instead");
     }
     const double achieved = std::abs((curve_.z_cs_zero - p.obs.z_cs) - b.delta_c);
     const Eigen::VectorXd d_old = b.u - a.u, d_new = p.u - b.u;

@@ -99,6 +99,10 @@ struct ContinuationPolicy {
   double turn_shrink_factor = 0.7;
   /// [-] lengthening factor of a straight, unhalved step
   double arclength_grow = 2.0;
+  /// Where an arclength step fails at every halving of the secant, try it once more (halved as
+  /// before) along the tangent at the last point (the solver's factorised Jacobian of that
+  /// point's solve); off: the curve stops there (branch_arclength.cpp).
+  bool arclength_tangent_retry = true;
 
   // --- Branch guard of an arclength step (Keller's hyperplane cutting another branch) ---
   /// [-] largest corrector move, as a fraction of the predicted step

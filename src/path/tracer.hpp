@@ -59,9 +59,10 @@ class Tracer {
   // branch_arclength.cpp
   /// One pseudo-arclength step from the last two points a, b of a path: the secant predictor
   /// b + alpha (b - a) and Keller's condition through it. alpha is halved on failure (down to
-  /// a floor) and the step rejected when it moves z_cs by more than max_dz.
+  /// a floor) and the step rejected when it moves z_cs by more than max_dz. direction, where
+  /// given, replaces the secant's direction (at the secant's length).
   bool arclength_step(const CurvePoint& a, const CurvePoint& b, double& alpha, double max_dz, CurvePoint& out,
-                      std::string& why);
+                      std::string& why, const Eigen::VectorXd* direction = nullptr);
   bool run_arclength_branch();
 
   // events.cpp

@@ -411,8 +411,10 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
 bool ShootingSolver::tangent(const path::Control& c, const Eigen::VectorXd& u, Eigen::VectorXd& du) const {
   // At a solution, F(x(c), c) = 0 with only the control row depending on c, through
   // (g(u) - c) / rho: dx/dc = J^-1 e_control / rho_control (the implicit-function theorem),
-  // from the converged solve's factorisation.
-  if (!factors_.valid || c.kind == path::ControlKind::Arclength || factors_kind_ != c.kind ||
+  // from the converged solve's factorisation. Under arclength control the same solve gives the
+  // branch's tangent: the null direction of the equilibrium rows, with a positive component
+  // along that solve's hyperplane normal.
+  if (!factors_.valid || factors_kind_ != c.kind ||
       factors_u_.size() != u.size() || (factors_u_ - u).cwiseAbs().maxCoeff() != 0.0)
     return false;
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n_);
