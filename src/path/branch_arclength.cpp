@@ -77,10 +77,11 @@ bool Tracer::run_arclength_branch() {
     // The branch's tangent at b, from b's own solve (one back-substitution; before any other
     // solve replaces its factorisation), oriented along the secant.
     Eigen::VectorXd tangent;
-    const bool have_tangent = p_.arclength_tangent_retry &&
-                              solver_.tangent({b.control, 0.0, {}, {}}, b.u, tangent) && tangent.allFinite() &&
-                              tangent.dot(b.u - a.u) != 0.0;
-    if (have_tangent && tangent.dot(b.u - a.u) < 0.0) tangent = -tangent;
+    double along = 0.0; // the tangent's component along the secant; 0: no tangent
+    if (p_.arclength_tangent_retry && solver_.tangent({b.control, 0.0, {}, {}}, b.u, tangent) && tangent.allFinite())
+      along = tangent.dot(b.u - a.u);
+    if (along < 0.0) tangent = -tangent;
+    const bool have_tangent = along != 0.0;
     if (!arclength_step(a, b, alpha, p_.arclength_max_dz * target, p, why)) {
       // The secant failed at every halving. Where it is a chord across a bend (the first step
       // off a pole the adhesion has dimpled; a step into the approach to a fold) it stays off

@@ -104,8 +104,10 @@ class EquilibriumSolver {
   /// start a solve on a model whose tip places z_cs differently (path/wall_homotopy.hpp).
   virtual void shift_cantilever(Eigen::VectorXd& u, double dz) const = 0;
   /// du/d(c.value) at u, the solution of the solver's last successful solve under c.kind, from
-  /// that solve's factorised Jacobian (the tangent predictor of natural continuation); false
-  /// where the solver has none for u and c.kind (the caller then extrapolates by secant).
+  /// that solve's factorised Jacobian (the tangent predictor of natural continuation); under
+  /// arclength control the branch's tangent, up to its length and sign (the retry of an
+  /// arclength step whose secant failed, branch_arclength.cpp); false where the solver has none
+  /// for u and c.kind (the caller then extrapolates by secant).
   virtual bool tangent(const Control& /*c*/, const Eigen::VectorXd& /*u*/, Eigen::VectorXd& /*du*/) const {
     return false;
   }
