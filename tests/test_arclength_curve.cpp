@@ -12,6 +12,10 @@
 //    pole-height step) fails at every halving; the retry along the tangent at that point passes
 //    it and the curve reaches its buckling point (without the retry it stopped after 2 points:
 //    the 30 x 30 regime map of docs/sweeps.md);
+//  - an arclength step that can still be halved is solved as a trial (path::Control::trial): a
+//    failed trial costs the first strategy's iterations, not the fallbacks'; on a thin shell
+//    whose fold the steps approach by halving (kb^ = 4.06e-5 on the Definity films) the curve
+//    is the same point for point, with far fewer Jacobian passes;
 //  - the case key and the option reach metadata.json; bad values exit with code 2.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -277,6 +281,90 @@ TEST(ArclengthCurve, OffAnAdhesionDimpledPoleTheTangentRetryReachesBuckling) {
               curve.buckling.delta_c, eqn15, curve.points.size(), curve.solves);
   EXPECT_GT(curve.buckling.delta_c, 0.5 * eqn15);
   EXPECT_LT(curve.buckling.delta_c, 1.0 * eqn15);
+}
+
+// A trial (Control::trial) gives up after modified and full Newton steps: no line search, no
+// accurate mode, no solve again from the last point. From a guess Newton cannot correct, both
+// fail, the trial within the first strategy's iteration budget and the full solve beyond it.
+TEST(ArclengthCurve, AFailedTrialSolveCostsOnlyTheFirstStrategy) {
+  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
+  const model::Model m = model::make_model(c);
+  shooting::ShootingSettings s;
+  s.integrator = "odeint";
+  shooting::ShootingSolver solver(m, s);
+  path::Control c0{path::ControlKind::PoleGap, 0.5};
+  Eigen::VectorXd u = solver.sphere_guess(c0);
+  ASSERT_TRUE(solver.solve(c0, u).ok);
+  // An arclength hyperplane through a point far off the branch (the solution stretched by 40 %).
+  path::Control far;
+  far.kind = path::ControlKind::Arclength;
+  far.origin = 1.4 * u;
+  far.direction = Eigen::VectorXd::Ones(u.size());
+  const shooting::NewtonSettings& ns = s.newton;
+  Eigen::VectorXd ut = far.origin, uf = far.origin;
+  far.trial = true;
+  const path::SolveSummary trial = solver.solve(far, ut);
+  far.trial = false;
+  const path::SolveSummary full = solver.solve(far, uf);
+  std::printf("far guess: trial %s after %d iterations, full solve %s after %d\n", trial.ok ? "ok" : "failed",
+              trial.iterations, full.ok ? "ok" : "failed", full.iterations);
+  ASSERT_FALSE(trial.ok) << "the premise: a guess Newton cannot correct";
+  EXPECT_LE(trial.iterations, ns.reuse_iterations + ns.full_step_iterations);
+  if (!full.ok) EXPECT_GT(full.iterations, ns.reuse_iterations + ns.full_step_iterations);
+}
+
+// The fold of a thin shell approached by halved arclength steps: kb^ = 4.06e-5, PA^ = 0.0158 on
+// the Definity films, 10 points to 500 nm, ended at buckling (a point of the 30 x 30 regime map,
+// where 8 steps failed before a halving passed). With trial solves the failed steps end early,
+// every accepted step is the same, so the curve is the same point for point.
+TEST(ArclengthCurve, TrialSolvesGiveTheSameFoldCurveForFewerJacobianPasses) {
+  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
+  c.shell.bending_modulus = 3.39828e-17; // kb^ = 4.06e-5
+  c.fluid.ambient_pressure = 1430.677;    // PA^ = 0.0158
+  c.run.max_deformation = 500e-9;
+  const model::Model m = model::make_model(c);
+  struct Traced {
+    path::ForceCurve curve;
+    int jacobians;
+  };
+  auto trace = [&](bool trials) {
+    shooting::ShootingSettings s;
+    s.integrator = "odeint";
+    s.rtol = 1e-8;
+    s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
+    shooting::ShootingSolver solver(m, s);
+    path::PathSettings ps;
+    ps.max_deformation = c.run.max_deformation / c.shell.radius;
+    ps.points = 10;
+    ps.continuation = path::Continuation::Arclength;
+    ps.stop_at_buckling = true;
+    ps.policy.arclength_trial_solves = trials;
+    Traced t{path::trace_curve(solver, m, ps), 0};
+    t.jacobians = solver.work().jacobians;
+    return t;
+  };
+  const Traced with = trace(true), without = trace(false);
+  std::printf("fold curve: %zu / %zu points, %d / %d failed solves, %d / %d Jacobian passes (trials / none); "
+              "buckling at Delta_C^ %.6f / %.6f\n",
+              with.curve.points.size(), without.curve.points.size(), with.curve.failed_solves,
+              without.curve.failed_solves, with.jacobians, without.jacobians, with.curve.buckling.delta_c,
+              without.curve.buckling.delta_c);
+  ASSERT_TRUE(with.curve.complete) << with.curve.reason;
+  ASSERT_TRUE(without.curve.complete) << without.curve.reason;
+  ASSERT_TRUE(with.curve.buckling.found);
+  ASSERT_FALSE(with.curve.limit_points.empty()) << "the premise: a fold in Delta_C before the dimple";
+  EXPECT_GE(without.curve.failed_solves, 4) << "the premise: steps into the fold fail before a halving passes";
+  ASSERT_EQ(with.curve.points.size(), without.curve.points.size());
+  double worst = 0.0, fmax = 0.0;
+  for (size_t i = 0; i < with.curve.points.size(); ++i) {
+    EXPECT_NEAR(with.curve.points[i].delta_c, without.curve.points[i].delta_c, 1e-9) << "point " << i;
+    worst = std::max(worst, std::abs(with.curve.points[i].obs.force - without.curve.points[i].obs.force));
+    fmax = std::max(fmax, std::abs(without.curve.points[i].obs.force));
+  }
+  EXPECT_LT(worst, 1e-7 * fmax);
+  EXPECT_NEAR(with.curve.buckling.delta_c, without.curve.buckling.delta_c, 1e-9);
+  EXPECT_NEAR(with.curve.limit_points.front(), without.curve.limit_points.front(), 1e-9);
+  EXPECT_LT(2 * with.jacobians, without.jacobians) << "a failed trial costs its first strategy only";
 }
 
 TEST(ArclengthCurve, CaseKeyAndOptionReachMetadataBadValuesExit2) {

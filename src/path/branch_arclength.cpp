@@ -17,6 +17,7 @@ bool Tracer::arclength_step(const CurvePoint& a, const CurvePoint& b, double& al
   if (direction) c.direction = *direction * (c.direction.norm() / direction->norm());
   for (int half = 0; half <= s_.max_halvings; ++half, alpha *= 0.5) {
     c.origin = b.u + alpha * c.direction;
+    c.trial = p_.arclength_trial_solves && half < s_.max_halvings;
     if (!solve_at(c, {&b, &a}, out, why)) continue;
     if (std::abs(out.obs.z_cs - b.obs.z_cs) > max_dz) {
       why = "the arclength step moved z_cs by more than " + std::to_string(max_dz) + " R0";

@@ -103,6 +103,9 @@ struct ContinuationPolicy {
   /// before) along the tangent at the last point (the solver's factorised Jacobian of that
   /// point's solve); off: the curve stops there (branch_arclength.cpp).
   bool arclength_tangent_retry = true;
+  /// An arclength step that can still be halved is solved as a trial (Control::trial): where
+  /// it fails, the shorter step is tried at once instead of the solver's fallbacks.
+  bool arclength_trial_solves = true;
 
   // --- Branch guard of an arclength step (Keller's hyperplane cutting another branch) ---
   /// [-] largest corrector move, as a fraction of the predicted step

@@ -29,6 +29,11 @@ struct Control {
   ControlKind kind = ControlKind::CantileverPosition;
   double value = 0.0;
   Eigen::VectorXd origin, direction; ///< Arclength only: predicted point and secant direction
+  /// A trial the caller can replace by a cheaper one (an arclength step that can still be
+  /// halved): the solver may give up after its first strategy fails instead of running its
+  /// fallbacks (multiple shooting: the line search and the accurate mode), and the tracer does
+  /// not solve again from the last point.
+  bool trial = false;
 };
 
 /// Dimensionless observables of one equilibrium (FORMULATION.md section 7), computed from the

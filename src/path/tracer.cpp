@@ -49,7 +49,7 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
   ++curve_.solves;
   SolveSummary sum = solver_.solve(c, u);
   unsigned retried = 0;
-  if (!sum.ok && !history.empty()) { // retry from the last point itself
+  if (!sum.ok && !history.empty() && !c.trial) { // retry from the last point itself
     u = history[0]->u;
     sum = solver_.solve(c, u);
     retried = kSolveRetried;

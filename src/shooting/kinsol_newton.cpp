@@ -227,6 +227,10 @@ path::SolveSummary kinsol_solve(NewtonSystem& sys, Eigen::VectorXd& x, const New
       x = trial;
       return r;
     }
+    if (!s.line_search_last) {
+      r.message = "full Newton steps: " + r.message + before;
+      return r;
+    }
     spent = r.iterations;
     before += "; full Newton steps before: " + r.message;
   }

@@ -12,7 +12,8 @@
 //     current start conditions and control row), refreshed by KINSOL every
 //     `reuse_setup_interval` iterations, at most `reuse_iterations` iterations;
 //  2. where that fails: full Newton steps (a fresh Jacobian every iteration);
-//  3. where those fail: Newton with KINSOL's line search, from the same guess.
+//  3. where those fail: Newton with KINSOL's line search, from the same guess (unless
+//     `line_search_last` is off: a trial the caller can replace by a cheaper one).
 // The residual max-norm at the returned point decides success in every attempt.
 #include <Eigen/Dense>
 #include "path/equilibrium_solver.hpp"
@@ -33,6 +34,7 @@ struct NewtonSettings {
   int reuse_setup_interval = 5; ///< a fresh Jacobian after this many iterations of attempt 1
   bool full_steps_first = true; ///< attempt 2 before the line search
   int full_step_iterations = 12;
+  bool line_search_last = true; ///< attempt 3; false: the solve fails where attempts 1-2 did
 };
 
 /// The equations Newton solves, in scaled unknowns x. Return codes: 0, > 0 recoverable

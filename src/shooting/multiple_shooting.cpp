@@ -374,20 +374,23 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
   Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
   NewtonFactorisation fz;
   path::SolveSummary s;
+  // A trial (path::Control::trial) runs the first mode's modified and full Newton steps only.
+  NewtonSettings first = set_.newton;
+  if (c.trial) first.line_search_last = false;
   if (!always_accurate_) {
     ShootingEquations fast(evaluate_at, sigma_u_, have_propagators_, false);
-    s = kinsol_solve(fast, x, set_.newton, fz, &work_);
+    s = kinsol_solve(fast, x, first, fz, &work_);
   }
   if (!s.ok && interrupted()) {
     s.message = interrupt()->message();
     return s;
   }
-  if (!s.ok) {
+  if (!s.ok && !(c.trial && !always_accurate_)) {
     const std::string fast_message = s.message;
     const int fast_iterations = s.iterations;
     x = u.cwiseQuotient(sigma_u_);
     ShootingEquations accurate(evaluate_at, sigma_u_, have_propagators_, true);
-    NewtonSettings ns = set_.newton;
+    NewtonSettings ns = always_accurate_ ? first : set_.newton;
     ns.reuse_jacobian = false;
     s = kinsol_solve(accurate, x, ns, fz, &work_);
     s.iterations += fast_iterations;
