@@ -252,11 +252,21 @@ integrator = "odeint"
 )";
 } // namespace
 
-TEST(ArclengthCurve, OffAnAdhesionDimpledPoleTheTangentRetryReachesBuckling) {
+namespace {
+/// A thinner shell on the Definity films (cases/definity_fig7.toml with this bending modulus
+/// [N m] and ambient pressure [Pa]), to 500 nm: a point of the regime map (docs/sweeps.md).
+model::Case thin_definity(double bending_modulus, double ambient_pressure) {
   model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
-  c.shell.bending_modulus = 1.0216e-17; // kb^ = 1.22e-5 (Definity: 5.8e-16 N m)
-  c.fluid.ambient_pressure = 90.476;     // PA^ = 1e-3
+  c.shell.bending_modulus = bending_modulus;
+  c.fluid.ambient_pressure = ambient_pressure;
   c.run.max_deformation = 500e-9;
+  return c;
+}
+
+/// Its arclength curve as the regime map traces it: 10 points (a 55 nm first step), odeint at
+/// 1e-8, ended at buckling; `jacobians`, where given, gets the solver's Jacobian passes.
+path::ForceCurve trace_to_buckling(const model::Case& c, const path::ContinuationPolicy& policy = {},
+                                   int* jacobians = nullptr) {
   const model::Model m = model::make_model(c);
   shooting::ShootingSettings s;
   s.integrator = "odeint";
@@ -265,10 +275,22 @@ TEST(ArclengthCurve, OffAnAdhesionDimpledPoleTheTangentRetryReachesBuckling) {
   shooting::ShootingSolver solver(m, s);
   path::PathSettings ps;
   ps.max_deformation = c.run.max_deformation / c.shell.radius;
-  ps.points = 10; // a 55 nm first step: its chord from the zero-force point cuts the bend
+  ps.points = 10;
   ps.continuation = path::Continuation::Arclength;
   ps.stop_at_buckling = true;
-  const path::ForceCurve curve = path::trace_curve(solver, m, ps);
+  ps.policy = policy;
+  path::ForceCurve curve = path::trace_curve(solver, m, ps);
+  if (jacobians) *jacobians = solver.work().jacobians;
+  return curve;
+}
+} // namespace
+
+TEST(ArclengthCurve, OffAnAdhesionDimpledPoleTheTangentRetryReachesBuckling) {
+  // kb^ = 1.22e-5, PA^ = 1e-3 (Definity: 5.8e-16 N m): the first step's chord from the
+  // zero-force point cuts the bend
+  const model::Case c = thin_definity(1.0216e-17, 90.476);
+  const model::Model m = model::make_model(c);
+  const path::ForceCurve curve = trace_to_buckling(c);
   ASSERT_GE(curve.points.size(), 4u) << curve.reason;
   EXPECT_LT(curve.points.front().obs.pole_curvature, 0.0) << "the premise: the pole is dimpled at F = 0";
   EXPECT_TRUE(curve.complete) << curve.reason;
@@ -318,29 +340,16 @@ TEST(ArclengthCurve, AFailedTrialSolveCostsOnlyTheFirstStrategy) {
 // where 8 steps failed before a halving passed). With trial solves the failed steps end early,
 // every accepted step is the same, so the curve is the same point for point.
 TEST(ArclengthCurve, TrialSolvesGiveTheSameFoldCurveForFewerJacobianPasses) {
-  model::Case c = io::read_case(std::string(AFM_SOURCE_DIR) + "/cases/definity_fig7.toml");
-  c.shell.bending_modulus = 3.39828e-17; // kb^ = 4.06e-5
-  c.fluid.ambient_pressure = 1430.677;    // PA^ = 0.0158
-  c.run.max_deformation = 500e-9;
-  const model::Model m = model::make_model(c);
+  const model::Case c = thin_definity(3.39828e-17, 1430.677); // kb^ = 4.06e-5, PA^ = 0.0158
   struct Traced {
     path::ForceCurve curve;
-    int jacobians;
+    int jacobians = 0;
   };
   auto trace = [&](bool trials) {
-    shooting::ShootingSettings s;
-    s.integrator = "odeint";
-    s.rtol = 1e-8;
-    s.max_pole_deformation = 0.5 * c.run.max_deformation / c.shell.radius;
-    shooting::ShootingSolver solver(m, s);
-    path::PathSettings ps;
-    ps.max_deformation = c.run.max_deformation / c.shell.radius;
-    ps.points = 10;
-    ps.continuation = path::Continuation::Arclength;
-    ps.stop_at_buckling = true;
-    ps.policy.arclength_trial_solves = trials;
-    Traced t{path::trace_curve(solver, m, ps), 0};
-    t.jacobians = solver.work().jacobians;
+    path::ContinuationPolicy policy;
+    policy.arclength_trial_solves = trials;
+    Traced t;
+    t.curve = trace_to_buckling(c, policy, &t.jacobians);
     return t;
   };
   const Traced with = trace(true), without = trace(false);

@@ -374,9 +374,11 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
   Eigen::VectorXd x = u.cwiseQuotient(sigma_u_);
   NewtonFactorisation fz;
   path::SolveSummary s;
-  // A trial (path::Control::trial) runs the first mode's modified and full Newton steps only.
+  // A trial (path::Control::trial) runs the first mode's modified and full Newton steps only:
+  // no line search, and no accurate mode after a failed fast one.
   NewtonSettings first = set_.newton;
   if (c.trial) first.line_search_last = false;
+  const bool accurate_after_fast = !c.trial;
   if (!always_accurate_) {
     ShootingEquations fast(evaluate_at, sigma_u_, have_propagators_, false);
     s = kinsol_solve(fast, x, first, fz, &work_);
@@ -385,7 +387,7 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
     s.message = interrupt()->message();
     return s;
   }
-  if (!s.ok && !(c.trial && !always_accurate_)) {
+  if (!s.ok && (always_accurate_ || accurate_after_fast)) {
     const std::string fast_message = s.message;
     const int fast_iterations = s.iterations;
     x = u.cwiseQuotient(sigma_u_);
