@@ -9,7 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "model/model.hpp"
+#include "problems/cases.hpp"
 #include "shooting/segment_integrator.hpp"
+#include "shooting/shell_equations.hpp"
 
 using namespace afm;
 
@@ -116,5 +119,29 @@ TEST(FailFast, ASpanStepBudgetFailsThePassRecoverably) {
       EXPECT_GT(capped.status, 0) << name << (batched ? " batched" : "");
       EXPECT_LE(capped.steps, 50) << name << (batched ? " batched" : "");
     }
+  }
+}
+
+TEST(FailFast, AMeridionalTensionBeyondTheBoundIsADomainExit) {
+  // a state on the unloaded sphere at s0 = 0.7 whose n_r gives tau_s + g = tau: inside the bound
+  // the closure holds (and gives that tension), beyond it the state is a domain exit, on double
+  // and on the Jacobian passes' Dual<9> alike
+  const model::Model m = model::make_model(testcases::soft_shell(model::LawKind::MooneyRivlin));
+  using D = Dual<shooting::N_STATES + shooting::N_PARAMS>;
+  const double s0 = 0.7;
+  for (double tau : {0.5 * shooting::max_tension_hat, -0.5 * shooting::max_tension_hat,
+                     2.0 * shooting::max_tension_hat, -2.0 * shooting::max_tension_hat, 1e7, -1e7}) {
+    double y[shooting::N_STATES] = {std::sin(s0), 1.0 + std::cos(s0), s0, 0.0, 0.0, 0.0, 1.0};
+    y[shooting::NR] = tau * y[shooting::R] / std::cos(s0);
+    const bool inside = std::abs(tau) <= shooting::max_tension_hat;
+    shooting::Closure<double> c;
+    const double zcs = 2.2;
+    ASSERT_EQ(shooting::close_state<double>(m, s0, y, zcs, c), inside ? 0 : 1) << tau;
+    if (inside) EXPECT_NEAR(c.tau_s + c.g, tau, 1e-12 * std::abs(tau)) << tau;
+    D yd[shooting::N_STATES];
+    for (int i = 0; i < shooting::N_STATES; ++i) yd[i] = D::variable(y[i], i);
+    shooting::Closure<D> cd;
+    EXPECT_EQ(shooting::close_state<D>(m, s0, yd, D::variable(zcs, shooting::N_STATES + 1), cd), inside ? 0 : 1)
+        << tau;
   }
 }

@@ -25,6 +25,15 @@ namespace afm::shooting {
 enum StateIndex { R = 0, Z, PSI, NR, NZ, MOM, VOL, N_STATES };
 enum ParamIndex { P_OVER = 0, ZCS, N_PARAMS };
 
+/// Largest |tau_s| (in units of chi, the laws' area-dilatation modulus) of a membrane state:
+/// beyond it close_state reports a domain exit. The repository's 29 cases reach at most 0.1
+/// (lipid_abousaleh_fig9 pole to pole at 1700 nm; the rest 0.002-0.07, largest over their
+/// snapshot shapes); 10 is the neo-Hookean tension at a stretch of ~30 or a compression to ~0.3.
+/// Newton's trial states on thin shells reach 1e7 (the repulsive film squeezed, tau_s = -g),
+/// where the stretch is ~1e-3 and the integrator crawls; ending those integrations at once is
+/// what the bound buys (docs/formulation.md section 7, rule 3 of the fail-fast trials).
+inline constexpr double max_tension_hat = 10.0;
+
 /// Everything the right-hand side and the observables derive from one state.
 template <class T>
 struct Closure {
@@ -35,8 +44,8 @@ struct Closure {
 };
 
 /// Computes the closure at (s0, y). Returns 0, or 1 (recoverable) when the state has left the
-/// physical domain (r <= 0, no stretch gives the tension, no curvature gives the moment, no
-// closest point on the tip).
+/// physical domain (r <= 0, |tau_s| > max_tension_hat, no stretch gives the tension, no
+/// curvature gives the moment, no closest point on the tip).
 template <class T>
 int close_state(const model::Model& m, double s0, const T* y, const T& zcs, Closure<T>& c) {
   using std::cos;
@@ -54,6 +63,7 @@ int close_state(const model::Model& m, double s0, const T* y, const T& zcs, Clos
   c.g_r = c.wc_r + c.ws_r;
   c.g_z = c.wc_z + c.ws_z;
   c.tau_s = (y[NR] * cpsi - y[NZ] * spsi) / r - c.g;
+  if (!(std::abs(value_of(c.tau_s)) <= max_tension_hat)) return 1;
   // lambda_s from the membrane law: Newton in double, then one step in T, which carries the
   // derivatives of the implicit function exactly (the residual vanishes at the root).
   double l_star = 0.0, dtau_dl = 0.0;
