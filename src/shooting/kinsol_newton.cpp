@@ -22,7 +22,15 @@ struct Bridge {
   bool have_F = false;
   Eigen::MatrixXd J;
   std::string last_error;
+  double divergence_factor = 0.0; ///< NewtonSettings::divergence_factor
+  double start_norm = -1.0;       ///< ||F||_max at the attempt's guess (its first residual)
 };
+
+std::string fmt(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
 
 Eigen::Map<const Eigen::VectorXd> view(N_Vector v) {
   return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
@@ -38,6 +46,14 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
     if (st != 0) return st;
     if (!b->F.allFinite()) return 1;
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), b->F.size()) = b->F;
+    const double norm = b->F.cwiseAbs().maxCoeff();
+    if (b->start_norm < 0.0) {
+      b->start_norm = norm;
+    } else if (b->divergence_factor > 0.0 && norm > b->divergence_factor * b->start_norm) {
+      // fatal to this attempt: KINSOL returns at once (a recoverable code would make it retry)
+      b->last_error = "diverging: the residual grew to " + fmt(norm / b->start_norm) + " times its value at the guess";
+      return -1;
+    }
     return 0;
   } catch (const std::exception& e) {
     b->last_error = e.what();
@@ -86,7 +102,9 @@ int ls_free(SUNLinearSolver S) {
 }
 
 void error_cb(int, const char*, const char* function, char* msg, void* data) {
-  static_cast<Bridge*>(data)->last_error = std::string(function) + ": " + msg;
+  // a reason the callbacks gave (an exception, a runaway) stays first
+  std::string& e = static_cast<Bridge*>(data)->last_error;
+  e = e.empty() ? std::string(function) + ": " + msg : e + "; " + function + ": " + msg;
 }
 
 struct KinsolHandles {
@@ -105,12 +123,6 @@ struct KinsolHandles {
   }
 };
 
-std::string fmt(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", x);
-  return b;
-}
-
 struct Attempt {
   int strategy = KIN_NONE;
   int max_iterations = 12;
@@ -128,6 +140,7 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
   bridge.factors = &factors;
   bridge.report = report;
   bridge.allow_stale = a.stale_start;
+  bridge.divergence_factor = s.divergence_factor;
   KinsolHandles h;
   if (SUNContext_Create(nullptr, &h.ctx) != 0) {
     out.message = "SUNContext_Create failed";

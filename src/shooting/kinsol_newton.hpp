@@ -14,7 +14,9 @@
 //  2. where that fails: full Newton steps (a fresh Jacobian every iteration);
 //  3. where those fail: Newton with KINSOL's line search, from the same guess (unless
 //     `line_search_last` is off: a trial the caller can replace by a cheaper one).
-// The residual max-norm at the returned point decides success in every attempt.
+// The residual max-norm at the returned point decides success in every attempt. With
+// `divergence_factor`, an attempt also ends (as failed) once that norm has grown beyond the
+// factor times its value at the guess.
 #include <Eigen/Dense>
 #include "path/equilibrium_solver.hpp"
 
@@ -35,6 +37,10 @@ struct NewtonSettings {
   bool full_steps_first = true; ///< attempt 2 before the line search
   int full_step_iterations = 12;
   bool line_search_last = true; ///< attempt 3; false: the solve fails where attempts 1-2 did
+  /// > 0: an attempt fails as soon as the residual's max-norm exceeds this times its value at
+  /// the attempt's guess (a Newton iteration running away; for trials that a shorter step can
+  /// replace). 0: off.
+  double divergence_factor = 0.0;
 };
 
 /// The equations Newton solves, in scaled unknowns x. Return codes: 0, > 0 recoverable

@@ -375,9 +375,13 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
   NewtonFactorisation fz;
   path::SolveSummary s;
   // A trial (path::Control::trial) runs the first mode's modified and full Newton steps only:
-  // no line search, and no accurate mode after a failed fast one.
+  // no line search, no accurate mode after a failed fast one, and an attempt whose residual
+  // grows tenfold ends there.
   NewtonSettings first = set_.newton;
-  if (c.trial) first.line_search_last = false;
+  if (c.trial) {
+    first.line_search_last = false;
+    first.divergence_factor = set_.trial_divergence_factor;
+  }
   const bool accurate_after_fast = !c.trial;
   if (!always_accurate_) {
     ShootingEquations fast(evaluate_at, sigma_u_, have_propagators_, false);

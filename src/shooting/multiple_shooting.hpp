@@ -61,6 +61,10 @@ struct ShootingSettings {
   /// 1-4 x the Jacobian pass's steps (tighter tolerance, shared steps in a group); see
   /// docs/formulation.md, "Fail-fast trials". 0: max_steps alone.
   double trial_step_factor = 20.0;
+  /// A trial solve (path::Control::trial: an arclength step the tracer can still halve) gives up
+  /// an attempt as soon as the residual's max-norm exceeds this times its value at the guess
+  /// (NewtonSettings::divergence_factor); the tracer then halves the step. 0: off.
+  double trial_divergence_factor = 10.0;
 };
 
 class ShootingSolver final : public path::EquilibriumSolver {
