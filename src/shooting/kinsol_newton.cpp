@@ -23,7 +23,7 @@ struct Bridge {
   Eigen::MatrixXd J;
   std::string last_error;
   double divergence_factor = 0.0; ///< NewtonSettings::divergence_factor
-  double start_norm = -1.0;       ///< ||F||_max at the attempt's guess (its first residual)
+  double start_norm = -1.0;       ///< ||F||_max at the attempt's guess (kept with a factor only)
 };
 
 std::string fmt(double x) {
@@ -46,13 +46,15 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
     if (st != 0) return st;
     if (!b->F.allFinite()) return 1;
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), b->F.size()) = b->F;
-    const double norm = b->F.cwiseAbs().maxCoeff();
-    if (b->start_norm < 0.0) {
-      b->start_norm = norm;
-    } else if (b->divergence_factor > 0.0 && norm > b->divergence_factor * b->start_norm) {
-      // fatal to this attempt: KINSOL returns at once (a recoverable code would make it retry)
-      b->last_error = "diverging: the residual grew to " + fmt(norm / b->start_norm) + " times its value at the guess";
-      return -1;
+    if (b->divergence_factor > 0.0) {
+      const double norm = b->F.cwiseAbs().maxCoeff();
+      if (b->start_norm < 0.0) {
+        b->start_norm = norm;
+      } else if (norm > b->divergence_factor * b->start_norm) {
+        // fatal to this attempt: KINSOL returns at once (a recoverable code would make it retry)
+        b->last_error = "diverging: the residual grew to " + fmt(norm / b->start_norm) + " times its value at the guess";
+        return -1;
+      }
     }
     return 0;
   } catch (const std::exception& e) {

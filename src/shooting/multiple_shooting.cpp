@@ -376,7 +376,7 @@ path::SolveSummary ShootingSolver::solve(const path::Control& c, Eigen::VectorXd
   path::SolveSummary s;
   // A trial (path::Control::trial) runs the first mode's modified and full Newton steps only:
   // no line search, no accurate mode after a failed fast one, and an attempt whose residual
-  // grows tenfold ends there.
+  // grows beyond trial_divergence_factor times its start ends there.
   NewtonSettings first = set_.newton;
   if (c.trial) {
     first.line_search_last = false;
