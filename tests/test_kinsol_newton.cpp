@@ -1,9 +1,11 @@
-// The Newton driver around KINSOL (shooting/kinsol_newton.hpp) on scalar equations whose
-// Newton iterations are known in closed form: a divergence test that ends a runaway attempt
-// early, and leaves alone an iteration whose residual grows before it converges.
+// The Newton driver around KINSOL (shooting/kinsol_newton.hpp) on equations whose Newton
+// iterations are known in closed form: a divergence test that ends a runaway attempt early, and
+// leaves alone an iteration whose residual grows before it converges; Broyden's updates of a
+// stale Jacobian, which end a linear system's iteration within 2n steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "shooting/kinsol_newton.hpp"
@@ -72,4 +74,66 @@ TEST(KinsolNewton, AResidualThatGrowsLessThanTheFactorBeforeConvergingIsKept) {
     EXPECT_EQ(r.ok, factor == 10.0) << factor << ": " << r.message;
     if (r.ok) EXPECT_NEAR(x(0), 2.0, 1e-9);
   }
+}
+
+namespace {
+
+/// F(x) = A x - b, linear, whose cached Jacobian is a wrong one, B0: modified Newton from B0
+/// alone converges linearly with the rate of I - B0^-1 A; good Broyden ends in at most 2n
+/// iterations on a linear system (Gay, SIAM J. Numer. Anal. 16, 1979).
+class StaleLinear final : public shooting::NewtonSystem {
+ public:
+  StaleLinear(Eigen::MatrixXd A, Eigen::MatrixXd B0, Eigen::VectorXd b)
+      : A_(std::move(A)), B0_(std::move(B0)), b_(std::move(b)) {}
+  int residual(const Eigen::VectorXd& x, Eigen::VectorXd& F) override {
+    F = A_ * x - b_;
+    return 0;
+  }
+  int jacobian(const Eigen::VectorXd&, bool fresh, Eigen::MatrixXd& J) override {
+    J = fresh ? A_ : B0_;
+    return 0;
+  }
+  bool has_cached_jacobian() const override { return true; }
+  Eigen::VectorXd root() const { return A_.lu().solve(b_); }
+
+ private:
+  Eigen::MatrixXd A_, B0_;
+  Eigen::VectorXd b_;
+};
+
+} // namespace
+
+TEST(KinsolNewton, BroydenUpdatesEndAStaleLinearIterationWithin2nSteps) {
+  const int n = 4;
+  Eigen::MatrixXd A(n, n);
+  A << 4, 1, 0, 0.5, 1, 3, 0.5, 0, 0, 0.5, 2, 0.3, 0.5, 0, 0.3, 1;
+  // B0 = A with its diagonal off by +-20 %: the iteration on B0 alone gains a factor ~0.3 a step
+  Eigen::MatrixXd B0 = A;
+  for (int i = 0; i < n; ++i) B0(i, i) *= (i % 2 ? 0.8 : 1.2);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, -2.0);
+  StaleLinear sys(A, B0, b);
+  shooting::NewtonSettings s;
+  s.fnormtol = 1e-10;
+  s.reuse_iterations = 60;
+  s.reuse_setup_interval = 1000; // B0 throughout: no refresh by count
+  s.refresh_reduction = 0.95;    // nor by the residual monitor while an iteration gains 5 %
+  s.full_steps_first = false;
+  s.line_search_last = false;
+  int its[2] = {0, 0};
+  for (bool broyden : {false, true}) {
+    s.broyden = broyden;
+    shooting::NewtonFactorisation fz;
+    shooting::NewtonReport report;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    const path::SolveSummary r = shooting::kinsol_solve(sys, x, s, fz, &report);
+    ASSERT_TRUE(r.ok) << broyden << ": " << r.message;
+    EXPECT_EQ(report.jacobians, 0) << "the attempt ran on B0 and its updates alone";
+    EXPECT_LT((x - sys.root()).cwiseAbs().maxCoeff(), 1e-9);
+    // attempt 1 iterates on to reuse_target x fnormtol
+    EXPECT_LE(r.residual, s.reuse_target * s.fnormtol);
+    its[broyden] = r.iterations;
+    std::printf("broyden %d: %d iterations, %d fresh Jacobians, residual %.2e\n", broyden, r.iterations, report.jacobians, r.residual);
+  }
+  EXPECT_GT(its[0], 2 * n) << "the premise: the stale iteration alone is slow";
+  EXPECT_LE(its[1], 2 * n);
 }

@@ -23,6 +23,7 @@ void Tracer::run_natural_branch() {
     if (prev == nullptr && !curve_.approach.empty()) prev = &curve_.approach.back();
     std::vector<const CurvePoint*> hist{&last};
     if (prev) hist.push_back(prev);
+    if (curve_.points.size() > 2) hist.push_back(&curve_.points[curve_.points.size() - 3]); // the quadratic predictor's
     CurvePoint p;
     bool ok = false;
     double dz = h; // pole-height step; halved on failure

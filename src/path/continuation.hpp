@@ -46,6 +46,9 @@ struct PathSettings {
   int approach_steps = 8;
   int max_halvings = 8;
   bool tangent_predictor = true;        ///< natural steps: the solver's tangent where it has one
+  /// Natural steps: the quadratic through the last three points, ahead of the tangent (its error
+  /// O(h^3) against the tangent's and the secant's O(h^2); docs/formulation.md section 9).
+  bool quadratic_predictor = true;
   std::function<void(double fraction, const Observables&)> progress;
   /// Solvers for the blended models of the wall homotopy (walls that differ); without it such
   /// arrangements are approached by arclength from equal films, which rarely reaches contact.

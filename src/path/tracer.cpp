@@ -22,6 +22,23 @@ void Tracer::log_solve(const Control& c, const SolveSummary& sum, const Observab
   s_.log(o ? std::string(line) : line + sum.message + ")");
 }
 
+bool Tracer::quadratic_prediction(const Control& c, const std::vector<const CurvePoint*>& history,
+                                  Eigen::VectorXd& u) const {
+  if (history.size() < 3) return false;
+  const double x = c.value;
+  const double c1 = solver_.control_value(c.kind, history[0]->u);
+  const double c2 = solver_.control_value(c.kind, history[1]->u);
+  const double c3 = solver_.control_value(c.kind, history[2]->u);
+  // x beyond c1 beyond c2 beyond c3 in one direction: an extrapolation, no turn in between
+  if (!((x < c1 && c1 < c2 && c2 < c3) || (x > c1 && c1 > c2 && c2 > c3))) return false;
+  // Lagrange's basis at x
+  const double l1 = (x - c2) * (x - c3) / ((c1 - c2) * (c1 - c3));
+  const double l2 = (x - c1) * (x - c3) / ((c2 - c1) * (c2 - c3));
+  const double l3 = (x - c1) * (x - c2) / ((c3 - c1) * (c3 - c2));
+  u = l1 * history[0]->u + l2 * history[1]->u + l3 * history[2]->u;
+  return u.allFinite();
+}
+
 bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                       std::string& why) {
   Eigen::VectorXd u;
@@ -30,12 +47,14 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
   } else if (history.empty()) {
     u = solver_.sphere_guess(c);
   } else {
-    // Tangent predictor from the last solve's Jacobian where the solver has one for this
-    // point and control, else the secant through the last two points.
+    // The quadratic through the last three points where the history has three, monotone in
+    // the control; else the tangent from the last solve's Jacobian where the solver has one for
+    // this point and control; else the secant through the last two points.
     u = history[0]->u;
     const double c1 = solver_.control_value(c.kind, history[0]->u);
     Eigen::VectorXd du;
-    if (s_.tangent_predictor && solver_.tangent(c, history[0]->u, du)) {
+    if (s_.quadratic_predictor && quadratic_prediction(c, history, u)) {
+    } else if (s_.tangent_predictor && solver_.tangent(c, history[0]->u, du)) {
       u += du * (c.value - c1);
     } else if (history.size() > 1) {
       const double c2 = solver_.control_value(c.kind, history[1]->u);

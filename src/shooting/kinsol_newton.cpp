@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace afm::shooting {
 namespace {
@@ -24,6 +26,37 @@ struct Bridge {
   std::string last_error;
   double divergence_factor = 0.0; ///< NewtonSettings::divergence_factor
   double start_norm = -1.0;       ///< ||F||_max at the attempt's guess (kept with a factor only)
+  /// Attempt 1 below the tolerance (NewtonSettings::reuse_target): the best iterate so far; the
+  /// first iteration under fnormtol that gains less than polish_reduction ends the attempt there.
+  double tolerance = 0.0;         ///< fnormtol; 0: no polishing
+  double polish_reduction = 1.0;  ///< NewtonSettings::polish_reduction
+  double best_norm = -1.0;
+  Eigen::VectorXd x_best;
+  bool polished = false;          ///< the attempt ended at x_best, converged
+  /// Good-Broyden updates of the factorised inverse since the last set-up (NewtonSettings::broyden)
+  bool broyden = false;
+  bool have_previous = false;
+  Eigen::VectorXd x_previous, F_previous; ///< the iterate of the last linear solve
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> updates; ///< (v, s): H <- (I + v s^T) H
+
+  /// H r: the LU's solve, then the rank-one factors in the order they were made.
+  Eigen::VectorXd apply_inverse(const Eigen::VectorXd& r) const {
+    Eigen::VectorXd z = factors->lu.solve(r);
+    for (const auto& [v, s] : updates) z += v * s.dot(z);
+    return z;
+  }
+  /// The secant pair (s, y) of the last two iterates updates H so that H y = s.
+  void broyden_update() {
+    if (have_previous) {
+      const Eigen::VectorXd s = x - x_previous;
+      const Eigen::VectorXd Hy = apply_inverse(F - F_previous);
+      const double d = s.dot(Hy);
+      if (std::isfinite(d) && std::abs(d) > 1e-14 * s.squaredNorm()) updates.emplace_back((s - Hy) / d, s);
+    }
+    x_previous = x;
+    F_previous = F;
+    have_previous = true;
+  }
 };
 
 std::string fmt(double x) {
@@ -46,6 +79,17 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
     if (st != 0) return st;
     if (!b->F.allFinite()) return 1;
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), b->F.size()) = b->F;
+    if (b->tolerance > 0.0) {
+      const double norm = b->F.cwiseAbs().maxCoeff();
+      if (b->best_norm >= 0.0 && b->best_norm <= b->tolerance && norm > b->polish_reduction * b->best_norm) {
+        b->polished = true; // converged at x_best; fatal to KINSOL, which returns at once
+        return -1;
+      }
+      if (b->best_norm < 0.0 || norm < b->best_norm) {
+        b->best_norm = norm;
+        b->x_best = b->x;
+      }
+    }
     if (b->divergence_factor > 0.0) {
       const double norm = b->F.cwiseAbs().maxCoeff();
       if (b->start_norm < 0.0) {
@@ -78,6 +122,8 @@ int jacobian_cb(N_Vector u, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector)
     if (!b->J.allFinite()) return 1;
     NewtonFactorisation& fz = *b->factors;
     fz.lu.compute(b->J);
+    b->updates.clear();
+    b->have_previous = false;
     fz.valid = std::isfinite(fz.lu.rcond()) && fz.lu.rcond() > 1e-18;
     return fz.valid ? 0 : 1;
   } catch (const std::exception& e) {
@@ -94,7 +140,14 @@ int ls_setup(SUNLinearSolver, SUNMatrix) { return 0; }
 int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   auto* br = static_cast<Bridge*>(S->content);
   if (!br->factors->valid) return SUNLS_PACKAGE_FAIL_REC;
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), N_VGetLength(x)) = br->factors->lu.solve(view(b));
+  Eigen::Map<Eigen::VectorXd> out(N_VGetArrayPointer(x), N_VGetLength(x));
+  // Without a line search KINSOL solves at the iterate of its last residual (br->x, br->F).
+  if (br->broyden && br->have_F) {
+    br->broyden_update();
+    out = br->apply_inverse(view(b));
+  } else {
+    out = br->factors->lu.solve(view(b));
+  }
   return SUNLS_SUCCESS;
 }
 int ls_free(SUNLinearSolver S) {
@@ -130,6 +183,7 @@ struct Attempt {
   int max_iterations = 12;
   int setup_interval = 1; ///< KINSetMaxSetupCalls
   bool stale_start = false;
+  double tolerance_factor = 1.0; ///< KINSOL's fnormtol is this times NewtonSettings::fnormtol
 };
 
 /// One KINSOL run.
@@ -143,6 +197,11 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
   bridge.report = report;
   bridge.allow_stale = a.stale_start;
   bridge.divergence_factor = s.divergence_factor;
+  bridge.broyden = s.broyden && a.strategy == KIN_NONE && a.setup_interval > 1;
+  if (a.tolerance_factor < 1.0) {
+    bridge.tolerance = s.fnormtol;
+    bridge.polish_reduction = s.polish_reduction;
+  }
   KinsolHandles h;
   if (SUNContext_Create(nullptr, &h.ctx) != 0) {
     out.message = "SUNContext_Create failed";
@@ -170,12 +229,13 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
   KINSetLinearSolver(h.mem, h.LS, h.A);
   KINSetJacFn(h.mem, jacobian_cb);
   KINSetMaxSetupCalls(h.mem, a.setup_interval);
-  // Residual monitoring at every iteration: a fresh Jacobian as soon as an iteration reduces
-  // ||F|| by less than 10 % (KINSOL's omega_max 0.9 while ||F|| >> fnormtol). With monitoring
-  // off, KINSOL would set up the Jacobian at every iteration whatever the interval.
+  // Residual monitoring at every iteration: a fresh Jacobian as soon as an iteration leaves
+  // more than refresh_reduction of ||F||. With monitoring off, KINSOL would set up the Jacobian
+  // at every iteration whatever the interval.
   KINSetMaxSubSetupCalls(h.mem, 1);
+  KINSetResMonConstValue(h.mem, s.refresh_reduction);
   KINSetMaxNewtonStep(h.mem, s.max_newton_step);
-  KINSetFuncNormTol(h.mem, s.fnormtol);
+  KINSetFuncNormTol(h.mem, a.tolerance_factor * s.fnormtol);
   KINSetScaledStepTol(h.mem, s.scsteptol);
   KINSetNumMaxIters(h.mem, a.max_iterations);
   const int flag = KINSol(h.mem, h.u, a.strategy, h.scale, h.scale);
@@ -185,10 +245,11 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
   KINGetNumNonlinSolvIters(h.mem, &iters);
   KINGetFuncNorm(h.mem, &fnorm);
   out.iterations = static_cast<int>(iters);
-  const Eigen::VectorXd sol = view(h.u);
+  const Eigen::VectorXd sol = bridge.polished ? bridge.x_best : Eigen::VectorXd(view(h.u));
   // The residual max-norm at the returned point decides, whatever the flag says.
   const double rmax =
-      bridge.have_F && bridge.x.size() == sol.size() && (sol - bridge.x).cwiseAbs().maxCoeff() == 0.0
+      bridge.polished ? bridge.best_norm
+      : bridge.have_F && bridge.x.size() == sol.size() && (sol - bridge.x).cwiseAbs().maxCoeff() == 0.0
           ? bridge.F.cwiseAbs().maxCoeff()
           : fnorm;
   out.residual = rmax;
@@ -197,7 +258,7 @@ path::SolveSummary kinsol_attempt(NewtonSystem& sys, Eigen::VectorXd& x, const N
   // with, or a residual at the integration noise floor): accept it.
   const bool stalled_converged =
       (flag == KIN_LINESEARCH_NONCONV || flag == KIN_STEP_LT_STPTOL || flag == KIN_MAXITER_REACHED);
-  out.ok = (flag >= 0 || stalled_converged) && std::isfinite(rmax) && rmax <= s.accept_factor * s.fnormtol && sol.allFinite();
+  out.ok = (flag >= 0 || stalled_converged || bridge.polished) && std::isfinite(rmax) && rmax <= s.accept_factor * s.fnormtol && sol.allFinite();
   if (out.ok) {
     x = sol;
     out.message = "converged";
@@ -221,7 +282,7 @@ path::SolveSummary kinsol_solve(NewtonSystem& sys, Eigen::VectorXd& x, const New
   //    Jacobian pass.
   if (s.reuse_jacobian && sys.has_cached_jacobian()) {
     Eigen::VectorXd trial = x;
-    const Attempt a{KIN_NONE, s.reuse_iterations, s.reuse_setup_interval, true};
+    const Attempt a{KIN_NONE, s.reuse_iterations, s.reuse_setup_interval, true, s.reuse_target};
     path::SolveSummary r = kinsol_attempt(sys, trial, s, a, factors, report);
     if (r.ok) {
       x = trial;

@@ -10,7 +10,10 @@
 //  1. modified Newton from the guess, the Jacobian assembled once from the system's cached data
 //     (for multiple shooting: the segment propagators of the last Jacobian pass, with the
 //     current start conditions and control row), refreshed by KINSOL every
-//     `reuse_setup_interval` iterations, at most `reuse_iterations` iterations;
+//     `reuse_setup_interval` iterations or where an iteration reduces ||F|| by less than the
+//     factor `refresh_reduction`, at most `reuse_iterations` iterations (optionally with
+//     good-Broyden rank-one updates of the inverse between refreshes, `broyden`); the attempt
+//     iterates on to `reuse_target` times the tolerance;
 //  2. where that fails: full Newton steps (a fresh Jacobian every iteration);
 //  3. where those fail: Newton with KINSOL's line search, from the same guess (unless
 //     `line_search_last` is off: a trial the caller can replace by a cheaper one).
@@ -34,6 +37,30 @@ struct NewtonSettings {
   bool reuse_jacobian = true;   ///< attempt 1 (modified Newton from cached data)
   int reuse_iterations = 10;
   int reuse_setup_interval = 5; ///< a fresh Jacobian after this many iterations of attempt 1
+  /// Attempt 1 asks for a fresh Jacobian where an iteration leaves more than this fraction of
+  /// ||F|| (KINSOL's residual monitoring with a constant omega, its own omega_max). KINSOL's
+  /// own omega falls from 0.9 towards 1e-5 as ||F|| nears fnormtol, which refreshes at nearly
+  /// every iterate just above the tolerance, where one more cheap iteration would do. A
+  /// stricter constant (0.2) refreshes more often far from the root and sent the thinnest row
+  /// of the regime map (kb^ = 3e-6) past its buckling point (docs/benchmarks.md, fifth round).
+  double refresh_reduction = 0.9;
+  /// Attempt 1's reused inverse gets a good-Broyden update after every iteration, H <- (I + v
+  /// s^T) H with s the step and v from the secant condition H y = s (Kelley, Iterative Methods
+  /// for Linear and Nonlinear Equations, section 7.3; product form, the LU kept): the modified
+  /// iteration's linear rate becomes superlinear, and fewer refreshes are needed. Off by
+  /// default: on the manufacturer's Definity shell (kb^ = 6.3e-7, cases/definity_manufacturer.toml)
+  /// whose adhesive approach passes nearly coincident equilibria, the Broyden iterates end on
+  /// another of them than modified Newton's, and that branch stalls at a pole-height fold 2 nm
+  /// before the curve's end (docs/benchmarks.md, fifth round); it saves 5-10 % elsewhere.
+  bool broyden = false;
+  /// Attempt 1 iterates on to this fraction of fnormtol (success is still judged at fnormtol):
+  /// its iterations cost a residual pass each, and a point left just under the tolerance by a
+  /// reused Jacobian is less accurate than one a fresh Newton step ends at (the derivative
+  /// checks of docs/derivatives.md difference such points).
+  double reuse_target = 0.1;
+  /// Below fnormtol, attempt 1 ends at its best iterate once an iteration leaves more than this
+  /// fraction of ||F|| (a residual at its integration noise does not fall further).
+  double polish_reduction = 0.5;
   bool full_steps_first = true; ///< attempt 2 before the line search
   int full_step_iterations = 12;
   bool line_search_last = true; ///< attempt 3; false: the solve fails where attempts 1-2 did

@@ -200,11 +200,16 @@ def test_fit_recovers_the_bending_modulus_and_matches_the_cli(definity, tmp_path
     assert py["bending_modulus"] == j["bending_modulus"]
     assert but(py, "case", "rows") == without(but(j, "case"), "seconds")  # fit.json's record, number for number
 
-    # the same data as arrays: the estimators see what they read from the file (to its 10 digits)
-    from_file, from_arrays = afmshell.estimate(str(data), definity), afmshell.estimate(truth, definity)
-    assert from_file["status"] == from_arrays["status"] == "ok", from_file["reason"]
+    # the same data as arrays: the estimators see what they read from the file. The arrays are
+    # rounded to the file's 10 digits first: the fits of the small-deformation terms amplify a
+    # rounding of 5e-11 to ~1e-8 in the moduli, which is the data, not the reader.
+    rounded = tuple(np.array([float(f"{v:.10g}") for v in truth[k]]) for k in ("delta_c_m", "force_N"))
+    from_file, from_arrays = afmshell.estimate(str(data), definity), afmshell.estimate(rounded, definity)
+    unrounded = afmshell.estimate(truth, definity)
+    assert from_file["status"] == from_arrays["status"] == unrounded["status"] == "ok", from_file["reason"]
     for key in ("area_dilatation_modulus", "bending_modulus"):
-        assert from_arrays[key]["value"] == pytest.approx(from_file[key]["value"], rel=1e-8), key
+        assert from_arrays[key]["value"] == pytest.approx(from_file[key]["value"], rel=1e-12), key
+        assert unrounded[key]["value"] == pytest.approx(from_file[key]["value"], rel=1e-6), key
 
 
 def test_example_script_writes_its_figures(tmp_path):
