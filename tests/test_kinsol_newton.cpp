@@ -137,3 +137,61 @@ TEST(KinsolNewton, BroydenUpdatesEndAStaleLinearIterationWithin2nSteps) {
   EXPECT_GT(its[0], 2 * n) << "the premise: the stale iteration alone is slow";
   EXPECT_LE(its[1], 2 * n);
 }
+
+namespace {
+
+/// StaleLinear's equations with a deterministic noise of amplitude eps on every residual, its
+/// phase changing completely between iterates 1e-13 apart (a residual pass's integration
+/// noise): below ~eps no iteration gains anything.
+class NoisyStaleLinear final : public shooting::NewtonSystem {
+ public:
+  NoisyStaleLinear(StaleLinear& base, double eps) : base_(base), eps_(eps) {}
+  int residual(const Eigen::VectorXd& x, Eigen::VectorXd& F) override {
+    base_.residual(x, F);
+    for (Eigen::Index i = 0; i < F.size(); ++i) F(i) += eps_ * std::sin(1e14 * x.sum() + 1.7 * static_cast<double>(i));
+    return 0;
+  }
+  int jacobian(const Eigen::VectorXd& x, bool fresh, Eigen::MatrixXd& J) override { return base_.jacobian(x, fresh, J); }
+  bool has_cached_jacobian() const override { return true; }
+
+ private:
+  StaleLinear& base_;
+  double eps_;
+};
+
+} // namespace
+
+TEST(KinsolNewton, IteratingPastTheToleranceEndsAtTheNoiseFloorWithoutAFreshJacobian) {
+  // Noise 3e-11 against fnormtol 1e-10 and reuse_target 0.1: the target 1e-11 is below the
+  // noise, so attempt 1 must end at its best iterate (under the tolerance) once an iteration
+  // fails to halve the residual, before the residual monitor asks for a fresh Jacobian
+  // (refresh_reduction 0.95) or the iteration limit is reached.
+  const int n = 4;
+  Eigen::MatrixXd A(n, n);
+  A << 4, 1, 0, 0.5, 1, 3, 0.5, 0, 0, 0.5, 2, 0.3, 0.5, 0, 0.3, 1;
+  Eigen::MatrixXd B0 = A;
+  for (int i = 0; i < n; ++i) B0(i, i) *= (i % 2 ? 0.8 : 1.2);
+  StaleLinear exact(A, B0, Eigen::VectorXd::LinSpaced(n, 1.0, -2.0));
+  NoisyStaleLinear sys(exact, 3e-11);
+  shooting::NewtonSettings s;
+  s.fnormtol = 1e-10;
+  s.reuse_iterations = 60;
+  s.reuse_setup_interval = 1000;
+  s.refresh_reduction = 0.95;
+  s.full_steps_first = false;
+  s.line_search_last = false;
+  shooting::NewtonFactorisation fz;
+  shooting::NewtonReport report;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  const path::SolveSummary r = shooting::kinsol_solve(sys, x, s, fz, &report);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_GT(r.residual, s.reuse_target * s.fnormtol) << "the premise: the target is below the noise";
+  EXPECT_EQ(report.jacobians, 0) << "ended before the residual monitor's refresh";
+  EXPECT_LE(r.residual, s.fnormtol);
+  EXPECT_LT(r.iterations, s.reuse_iterations);
+  Eigen::VectorXd F;
+  sys.residual(x, F);
+  EXPECT_DOUBLE_EQ(F.cwiseAbs().maxCoeff(), r.residual) << "the returned point is the best iterate";
+  EXPECT_LT((x - exact.root()).cwiseAbs().maxCoeff(), 1e-9);
+  std::printf("noise floor: %d iterations, residual %.2e\n", r.iterations, r.residual);
+}

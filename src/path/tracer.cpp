@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include "path/acceptance.hpp"
 
 namespace afm::path::detail {
@@ -35,8 +36,10 @@ bool Tracer::quadratic_prediction(const Control& c, const std::vector<const Curv
   const double l1 = (x - c2) * (x - c3) / ((c1 - c2) * (c1 - c3));
   const double l2 = (x - c1) * (x - c3) / ((c2 - c1) * (c2 - c3));
   const double l3 = (x - c1) * (x - c2) / ((c3 - c1) * (c3 - c2));
-  u = l1 * history[0]->u + l2 * history[1]->u + l3 * history[2]->u;
-  return u.allFinite();
+  Eigen::VectorXd q = l1 * history[0]->u + l2 * history[1]->u + l3 * history[2]->u;
+  if (!q.allFinite()) return false;
+  u = std::move(q);
+  return true;
 }
 
 bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
@@ -53,10 +56,10 @@ bool Tracer::solve_at(const Control& c, const std::vector<const CurvePoint*>& hi
     u = history[0]->u;
     const double c1 = solver_.control_value(c.kind, history[0]->u);
     Eigen::VectorXd du;
-    if (s_.quadratic_predictor && quadratic_prediction(c, history, u)) {
-    } else if (s_.tangent_predictor && solver_.tangent(c, history[0]->u, du)) {
+    const bool quadratic = s_.quadratic_predictor && quadratic_prediction(c, history, u);
+    if (!quadratic && s_.tangent_predictor && solver_.tangent(c, history[0]->u, du)) {
       u += du * (c.value - c1);
-    } else if (history.size() > 1) {
+    } else if (!quadratic && history.size() > 1) {
       const double c2 = solver_.control_value(c.kind, history[1]->u);
       if (std::abs(c1 - c2) > 1e-14) u += (history[0]->u - history[1]->u) * ((c.value - c1) / (c1 - c2));
     }

@@ -35,8 +35,8 @@ class Tracer {
   bool solve_at(const Control& c, const std::vector<const CurvePoint*>& history, CurvePoint& out,
                 std::string& why);
   void log_solve(const Control& c, const SolveSummary& sum, const Observables* o) const;
-  /// u at c.value on the quadratic through the three newest points of `history`; false where
-  /// there are fewer or their controls do not run monotonically towards c.value.
+  /// u at c.value on the quadratic through the three newest points of `history`; false (u left
+  /// alone) where there are fewer or their controls do not run monotonically towards c.value.
   bool quadratic_prediction(const Control& c, const std::vector<const CurvePoint*>& history, Eigen::VectorXd& u) const;
 
   // approach.cpp

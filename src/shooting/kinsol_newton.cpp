@@ -79,8 +79,9 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
     if (st != 0) return st;
     if (!b->F.allFinite()) return 1;
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(f), b->F.size()) = b->F;
+    if (b->tolerance <= 0.0 && b->divergence_factor <= 0.0) return 0;
+    const double norm = b->F.cwiseAbs().maxCoeff();
     if (b->tolerance > 0.0) {
-      const double norm = b->F.cwiseAbs().maxCoeff();
       if (b->best_norm >= 0.0 && b->best_norm <= b->tolerance && norm > b->polish_reduction * b->best_norm) {
         b->polished = true; // converged at x_best; fatal to KINSOL, which returns at once
         return -1;
@@ -91,7 +92,6 @@ int residual_cb(N_Vector u, N_Vector f, void* data) {
       }
     }
     if (b->divergence_factor > 0.0) {
-      const double norm = b->F.cwiseAbs().maxCoeff();
       if (b->start_norm < 0.0) {
         b->start_norm = norm;
       } else if (norm > b->divergence_factor * b->start_norm) {
